@@ -1,0 +1,34 @@
+# Two commands on a fresh machine: `make run` and `make test` (both create .venv if needed).
+PYTHON ?= python3
+VENV ?= .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+export WANDB_MODE ?= offline
+
+.PHONY: setup run test lint format clean calibrate gallery
+
+setup: $(STAMP)
+
+# Plain pip: the exact torch pin resolves to the CPU wheel on this kind of machine.
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev]'
+	touch $(STAMP)
+
+run: setup
+	$(PY) -m tamp_ll.run experiment=solve domain=books sampler=uniform num_problems=20 seed=0
+
+test: setup
+	$(PY) -m pytest
+
+lint: setup
+	$(VENV)/bin/ruff check tamp_ll tests
+	$(VENV)/bin/ruff format --check tamp_ll tests
+
+format: setup
+	$(VENV)/bin/ruff check --fix tamp_ll tests
+	$(VENV)/bin/ruff format tamp_ll tests
+
+clean:
+	rm -rf $(VENV) outputs multirun wandb .pytest_cache .ruff_cache
+	find . -name __pycache__ -type d -prune -exec rm -rf {} +

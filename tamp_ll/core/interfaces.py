@@ -1,0 +1,100 @@
+"""The Domain and Sampler interfaces (DESIGN.md §3)."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Sequence
+from functools import cached_property
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tamp_ll.core.structs import (
+    Controller,
+    GroundAtom,
+    GroundOperator,
+    Object,
+    Operator,
+    Predicate,
+    State,
+    Task,
+    Type,
+)
+
+# One rendered plan step: the ground operator, the params used and the state it produced.
+PlanStep = tuple[GroundOperator, np.ndarray, State]
+
+
+class Domain(ABC):
+    """A TAMP domain: symbolic model, simulator, features, aux signals and rendering."""
+
+    name: str
+
+    @property
+    @abstractmethod
+    def types(self) -> tuple[Type, ...]:
+        """Object types, including abstract parents used in operator signatures."""
+
+    @property
+    @abstractmethod
+    def predicates(self) -> tuple[Predicate, ...]:
+        """All predicates the abstraction produces."""
+
+    @property
+    @abstractmethod
+    def operators(self) -> tuple[Operator, ...]:
+        """Lifted operators, each tied to a controller."""
+
+    @cached_property
+    def controllers(self) -> tuple[Controller, ...]:
+        """Distinct controllers of the operators, in order of first use."""
+        seen: dict[str, Controller] = {}
+        for op in self.operators:
+            seen.setdefault(op.controller.name, op.controller)
+        return tuple(seen.values())
+
+    @abstractmethod
+    def sample_task(self, rng: np.random.Generator) -> Task:
+        """Draw a fresh problem."""
+
+    @abstractmethod
+    def step(self, state: State, ground_op: GroundOperator, params: np.ndarray) -> State | None:
+        """Simulate one controller execution; None when the action fails."""
+
+    @abstractmethod
+    def abstract(self, state: State) -> frozenset[GroundAtom]:
+        """Atoms that hold in a continuous state."""
+
+    @abstractmethod
+    def features(self, state: State, objects: Sequence[Object]) -> np.ndarray:
+        """The sampler's conditioning vector for an operator applied to `objects`."""
+
+    @abstractmethod
+    def aux_signals(
+        self, state: State, ground_op: GroundOperator, params: np.ndarray
+    ) -> np.ndarray:
+        """Intended geometric effect of params, computed analytically (no simulation)."""
+
+    def render(
+        self, state: State, path: str | Path, plan: Sequence[PlanStep] | None = None
+    ) -> None:
+        """Write a PNG of the state (and of a plan, when given)."""
+        raise NotImplementedError(f"domain {self.name} has no renderer")
+
+
+class Sampler(ABC):
+    """Proposes continuous parameters for one skeleton step."""
+
+    @abstractmethod
+    def sample(
+        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+    ) -> tuple[np.ndarray, str]:
+        """Return (params, source), source naming the component that produced them."""
+
+    def reset(self) -> None:  # noqa: B027 - optional hook
+        """Forget per-problem caches (called before each problem)."""
+
+    def describe(self) -> dict[str, Any]:
+        """Small JSON-able description for logs."""
+        return {"type": type(self).__name__}

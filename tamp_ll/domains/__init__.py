@@ -1,0 +1,1 @@
+"""Domains: planar pymunk worlds (and later household pybullet scenes)."""

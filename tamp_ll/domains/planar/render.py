@@ -1,0 +1,110 @@
+"""Matplotlib rendering of planar states and plans."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.patches import Circle, Polygon  # noqa: E402
+
+from tamp_ll.core.interfaces import PlanStep  # noqa: E402
+from tamp_ll.core.structs import State  # noqa: E402
+from tamp_ll.domains.planar import geometry as geo  # noqa: E402
+
+if TYPE_CHECKING:
+    from tamp_ll.domains.planar.world import PlanarDomain
+
+MOVABLE_COLORS = (
+    "tab:blue",
+    "tab:orange",
+    "tab:green",
+    "tab:red",
+    "tab:purple",
+    "tab:brown",
+    "tab:pink",
+    "tab:olive",
+    "tab:cyan",
+    "gold",
+)
+
+
+def draw_robot(ax, robot: np.ndarray, alpha: float = 1.0, label: str | None = None) -> None:  # noqa: ANN001
+    """Disc, heading and gripper at its current extension."""
+    x, y, yaw, _, ext = (float(v) for v in robot[:5])
+    ax.add_patch(Circle((x, y), geo.ROBOT_RADIUS, fc="lightgray", ec="black", alpha=alpha, lw=1))
+    base, tip = geo.gripper_base(x, y, yaw), geo.gripper_tip(x, y, yaw, ext)
+    reach = geo.gripper_tip(x, y, yaw, 1.0)
+    ax.plot([base[0], reach[0]], [base[1], reach[1]], color="gray", lw=0.8, ls=":", alpha=alpha)
+    ax.plot([x, tip[0]], [y, tip[1]], color="black", lw=2, alpha=alpha)
+    if label is not None:
+        ax.text(x, y, label, ha="center", va="center", fontsize=7, alpha=min(1.0, alpha + 0.3))
+
+
+def draw_state(domain: PlanarDomain, ax, state: State, robot: bool = True) -> None:  # noqa: ANN001
+    """Room, containers, obstacles, movables and (optionally) the robot."""
+    from tamp_ll.domains.planar.world import CONTAINER, MOVABLE, OBSTACLE, ROBOT, corners_of
+
+    ax.add_patch(
+        Polygon(
+            geo.rect_corners(
+                geo.ROOM_SIZE / 2, geo.ROOM_SIZE / 2, geo.ROOM_SIZE, geo.ROOM_SIZE, 0.0
+            ),
+            fill=False,
+            ec="black",
+            lw=2,
+        )
+    )
+    for obj in state.objects_of_type(CONTAINER):
+        ax.add_patch(Polygon(corners_of(state[obj]), fc="wheat", ec="saddlebrown", lw=1.5))
+        ax.text(*state[obj][:2], obj.name, fontsize=7, ha="center", color="saddlebrown")
+    for obj in state.objects_of_type(OBSTACLE):
+        ax.add_patch(Polygon(corners_of(state[obj]), fc="dimgray", ec="black", hatch="//"))
+    for i, obj in enumerate(state.objects_of_type(MOVABLE)):
+        color = MOVABLE_COLORS[i % len(MOVABLE_COLORS)]
+        ax.add_patch(Polygon(corners_of(state[obj]), fc=color, ec="black", alpha=0.85))
+    domain.draw_extras(ax, state)
+    if robot:
+        draw_robot(ax, state[ROBOT])
+
+
+def _setup(title: str):  # noqa: ANN202
+    fig, ax = plt.subplots(figsize=(5, 5), dpi=120)
+    ax.set_xlim(-0.5, geo.ROOM_SIZE + 0.5)
+    ax.set_ylim(-0.5, geo.ROOM_SIZE + 0.5)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.set_title(title, fontsize=9)
+    return fig, ax
+
+
+def render_planar(
+    domain: PlanarDomain, state: State, path: Path, plan: Sequence[PlanStep] | None = None
+) -> None:
+    """Write a PNG: the state, or the plan's robot poses over the objects' final poses."""
+    from tamp_ll.domains.planar.world import MOVABLE, ROBOT, corners_of
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not plan:
+        fig, ax = _setup(f"{domain.name}")
+        draw_state(domain, ax, state)
+    else:
+        final = plan[-1][2]
+        fig, ax = _setup(f"{domain.name}: plan of {len(plan)} steps")
+        for obj in state.objects_of_type(MOVABLE):  # initial poses, dashed
+            ax.add_patch(Polygon(corners_of(state[obj]), fill=False, ec="gray", ls="--", lw=1))
+        draw_robot(ax, state[ROBOT], alpha=0.35, label="0")
+        draw_state(domain, ax, final, robot=False)
+        for k, (op, _, after) in enumerate(plan, start=1):
+            if op.controller.name == "NavigateTo":
+                draw_robot(ax, after[ROBOT], alpha=0.35, label=str(k))
+        draw_robot(ax, final[ROBOT], label=str(len(plan)))
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)

@@ -1,0 +1,172 @@
+"""Pieces every experiment shares: building from config, seeding, run-directory outputs."""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import tempfile
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from omegaconf import DictConfig, OmegaConf
+
+from tamp_ll.core.interfaces import Domain, Sampler
+from tamp_ll.planning.sesame import PlannerConfig, PlannerConfigError, PlanResult
+
+
+class ConfigError(ValueError):
+    """A configuration value that cannot work; reported as one line, exit code 2."""
+
+
+def _instantiate(node: DictConfig, what: str, **kwargs: Any) -> Any:
+    from hydra.errors import InstantiationException
+    from hydra.utils import instantiate
+
+    try:
+        return instantiate(node, **kwargs)
+    except InstantiationException as exc:
+        # Hydra wraps the constructor's own message; keep only that last line.
+        message = str(exc).strip().splitlines()[-1]
+        raise ConfigError(f"bad {what} config: {message}") from exc
+
+
+def build_domain(cfg: DictConfig) -> Domain:
+    """Instantiate `cfg.domain`."""
+    return _instantiate(cfg.domain, "domain")
+
+
+def build_sampler(cfg: DictConfig, domain: Domain) -> Sampler:
+    """Instantiate `cfg.sampler` for a domain."""
+    return _instantiate(cfg.sampler, "sampler")
+
+
+def build_planner_config(cfg: DictConfig) -> PlannerConfig:
+    """Validated planner settings from `cfg.planner`."""
+    values = OmegaConf.to_container(cfg.planner, resolve=True)
+    assert isinstance(values, dict)
+    known = set(PlannerConfig.__dataclass_fields__)
+    unknown = sorted(set(values) - known)
+    if unknown:
+        raise ConfigError(f"unknown planner setting(s): {', '.join(unknown)}")
+    try:
+        return PlannerConfig(**values)  # type: ignore[arg-type]
+    except PlannerConfigError as exc:
+        raise ConfigError(str(exc)) from exc
+
+
+def positive_int(cfg: DictConfig, key: str) -> int:
+    """Read a config key that must be a positive integer."""
+    value = OmegaConf.select(cfg, key)
+    if not isinstance(value, int) or isinstance(value, bool) or value <= 0:
+        raise ConfigError(f"{key} must be a positive integer, got {value!r}")
+    return value
+
+
+def seed_everything(seed: int) -> None:
+    """Seed Python, NumPy and (if loaded) torch from one integer."""
+    random.seed(seed)
+    np.random.seed(seed % 2**32)
+    try:
+        import torch
+    except ImportError:  # pragma: no cover - torch is a dependency
+        return
+    torch.manual_seed(seed)
+
+
+def problem_rngs(
+    seed: int, index: int, stream: int = 0
+) -> tuple[np.random.Generator, np.random.Generator]:
+    """(task generator rng, planner rng) for problem `index`: same seed, same problems."""
+    return (
+        np.random.default_rng([seed, stream, index, 0]),
+        np.random.default_rng([seed, stream, index, 1]),
+    )
+
+
+def write_json_atomic(path: Path, data: Any) -> None:
+    """Write JSON through a temporary file and a rename, so readers never see half a file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as f:
+            json.dump(data, f, indent=2, sort_keys=True)
+            f.write("\n")
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def problem_record(index: int, domain_name: str, result: PlanResult) -> dict[str, Any]:
+    """One `metrics.jsonl` line."""
+    return {
+        "index": index,
+        "domain": domain_name,
+        "solved": result.solved,
+        "num_samples": result.num_samples,
+        "num_samples_drawn": result.num_samples_drawn,
+        "plan_length": result.plan_length,
+        "num_skeletons": result.num_skeletons,
+        "failure_reason": result.failure_reason,
+        "source_counts": result.source_counts,
+        "timings": result.timings.as_dict(),
+    }
+
+
+@dataclass
+class MetricsWriter:
+    """Appends one JSON line per problem and flushes it at once."""
+
+    path: Path
+
+    def __post_init__(self) -> None:
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._file = self.path.open("a")
+
+    def write(self, record: dict[str, Any]) -> None:
+        """Append and flush one record."""
+        self._file.write(json.dumps(record, sort_keys=True) + "\n")
+        self._file.flush()
+
+    def close(self) -> None:
+        """Close the file."""
+        self._file.close()
+
+
+def summarize(records: Iterable[dict[str, Any]], wall_time_s: float) -> dict[str, Any]:
+    """Aggregate per-problem records into the summary every experiment writes."""
+    records = list(records)
+    solved = [r for r in records if r["solved"]]
+    drawn = sum(r["num_samples_drawn"] for r in records)
+    phases = ("task_planning_s", "sampling_s", "simulation_s", "bookkeeping_s", "total_s")
+    time_totals = {p: sum(r["timings"][p] for r in records) for p in phases}
+    planning_time = time_totals["total_s"]
+    return {
+        "num_problems": len(records),
+        "num_solved": len(solved),
+        "solve_rate": len(solved) / len(records) if records else 0.0,
+        "mean_samples_per_solved": (
+            float(np.mean([r["num_samples"] for r in solved])) if solved else None
+        ),
+        "median_samples_per_solved": (
+            float(np.median([r["num_samples"] for r in solved])) if solved else None
+        ),
+        "total_samples": sum(r["num_samples"] for r in records),
+        "total_samples_drawn": drawn,
+        "wall_time_s": wall_time_s,
+        "planning_time_s": planning_time,
+        "samples_per_second": drawn / planning_time if planning_time > 0 else None,
+        "time_breakdown_s": {p[:-2]: time_totals[p] for p in phases[:-1]},
+        "mean_time_per_problem_s": planning_time / len(records) if records else None,
+    }
+
+
+def build_logger(cfg: DictConfig, run_dir: Path):  # noqa: ANN201 - ExperimentLogger
+    """Instantiate `cfg.logger` into the run directory and start it with the run config."""
+    logger = _instantiate(cfg.logger, "logger", run_dir=str(run_dir))
+    logger.start(OmegaConf.to_container(cfg, resolve=True))
+    return logger

@@ -1,0 +1,277 @@
+"""SeSamE bilevel planning (Algorithm 1 of the paper; semantics in DESIGN.md §4)."""
+
+from __future__ import annotations
+
+import time
+from collections import Counter
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from tamp_ll.core.interfaces import Domain, Sampler
+from tamp_ll.core.structs import GroundOperator, Skeleton, State, Task
+from tamp_ll.planning.skeletons import SkeletonCache, SkeletonGenerator
+from tamp_ll.planning.task_planners import TASK_PLANNERS, TaskPlanner, make_task_planner
+
+
+class PlannerConfigError(ValueError):
+    """An impossible planner setting."""
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    """Sample budgets and the skeleton backend."""
+
+    max_samples_total: int | None = 10_000  # B; None = unbounded
+    max_samples_per_step: int = 100  # M
+    max_skeletons: int = 1  # N
+    task_planner: str = "pyperplan"
+
+    def __post_init__(self) -> None:
+        budget, per_step = self.max_samples_total, self.max_samples_per_step
+        if budget is not None and (not isinstance(budget, int) or budget <= 0):
+            raise PlannerConfigError(
+                f"planner.max_samples_total must be a positive integer or null, got {budget}"
+            )
+        if not isinstance(per_step, int) or per_step <= 0:
+            raise PlannerConfigError(
+                f"planner.max_samples_per_step must be a positive integer, got {per_step}"
+            )
+        if budget is not None and per_step > budget:
+            raise PlannerConfigError(
+                f"planner.max_samples_per_step (M={per_step}) exceeds "
+                f"planner.max_samples_total (B={budget})"
+            )
+        if not isinstance(self.max_skeletons, int) or self.max_skeletons <= 0:
+            raise PlannerConfigError(
+                f"planner.max_skeletons must be a positive integer, got {self.max_skeletons}"
+            )
+        if self.task_planner not in TASK_PLANNERS:
+            raise PlannerConfigError(
+                f"unknown planner.task_planner '{self.task_planner}' "
+                f"(choose from: {', '.join(TASK_PLANNERS)})"
+            )
+
+
+@dataclass(frozen=True)
+class SampleAttempt:
+    """One sampler call: where it was made, what it proposed and whether the step passed."""
+
+    skeleton_index: int
+    step: int
+    ground_op: GroundOperator
+    state: State
+    params: np.ndarray
+    source: str
+    valid: bool
+
+
+@dataclass(frozen=True)
+class Timings:
+    """Seconds spent per phase of one planning call."""
+
+    task_planning_s: float = 0.0
+    sampling_s: float = 0.0
+    simulation_s: float = 0.0
+    total_s: float = 0.0
+
+    @property
+    def bookkeeping_s(self) -> float:
+        """Time not spent in task planning, sampling or simulation."""
+        return max(0.0, self.total_s - self.task_planning_s - self.sampling_s - self.simulation_s)
+
+    def as_dict(self) -> dict[str, float]:
+        """JSON-able dictionary."""
+        return {
+            "task_planning_s": self.task_planning_s,
+            "sampling_s": self.sampling_s,
+            "simulation_s": self.simulation_s,
+            "bookkeeping_s": self.bookkeeping_s,
+            "total_s": self.total_s,
+        }
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    """Outcome of planning one task."""
+
+    solved: bool
+    skeleton: Skeleton | None
+    params: list[np.ndarray]
+    states: list[State]
+    num_samples: int  # budget accounting: a failed problem counts B when B is finite
+    num_samples_drawn: int  # sampler calls actually made
+    num_skeletons: int
+    timings: Timings
+    attempts: list[SampleAttempt] = field(repr=False)
+    plan_attempts: list[int] = field(repr=False)  # indices into attempts of the final plan
+    failure_reason: str | None = None
+
+    @property
+    def plan_length(self) -> int:
+        """Number of steps of the solution (0 if unsolved)."""
+        return len(self.params) if self.solved else 0
+
+    @property
+    def source_counts(self) -> dict[str, int]:
+        """How many sampler calls each component produced."""
+        return dict(sorted(Counter(a.source for a in self.attempts).items()))
+
+    @property
+    def plan_steps(self) -> list[tuple[GroundOperator, np.ndarray, State]]:
+        """(ground op, params, resulting state) per step of the solution."""
+        if not self.solved or self.skeleton is None:
+            return []
+        return list(zip(self.skeleton, self.params, self.states[1:], strict=True))
+
+
+@dataclass
+class _Clock:
+    sampling: float = 0.0
+    simulation: float = 0.0
+    task_planning: float = 0.0
+
+
+class SeSamEPlanner:
+    """Search a skeleton, then sample and simulate its steps with backtracking."""
+
+    def __init__(
+        self,
+        domain: Domain,
+        config: PlannerConfig,
+        cache: SkeletonCache | None = None,
+        backend: TaskPlanner | None = None,
+    ) -> None:
+        self.domain = domain
+        self.config = config
+        self.cache = cache if cache is not None else SkeletonCache()
+        self.backend = backend if backend is not None else make_task_planner(config.task_planner)
+
+    def skeletons(self, task: Task) -> SkeletonGenerator:
+        """Skeleton generator for a task."""
+        return SkeletonGenerator(
+            self.domain.name,
+            self.domain.types,
+            self.domain.predicates,
+            self.domain.operators,
+            task.objects,
+            self.domain.abstract(task.init),
+            task.goal,
+            self.backend,
+            self.cache,
+        )
+
+    def solve(self, task: Task, sampler: Sampler, rng: np.random.Generator) -> PlanResult:
+        """Plan for one task within the sample budget."""
+        start = time.perf_counter()
+        clock = _Clock()
+        attempts: list[SampleAttempt] = []
+        budget = self.config.max_samples_total
+        sampler.reset()
+        t0 = time.perf_counter()
+        generator = self.skeletons(task)
+        clock.task_planning += time.perf_counter() - t0
+
+        skeleton: Skeleton | None = None
+        outcome: tuple[list[State], list[np.ndarray], list[int]] | None = None
+        reason = "no_skeleton"
+        tried = 0
+        for index in range(self.config.max_skeletons):
+            t0 = time.perf_counter()
+            candidate = generator.get(index)
+            # Look one ahead: only the last available skeleton keeps its first step alive.
+            has_next = (
+                index + 1 < self.config.max_skeletons and generator.get(index + 1) is not None
+            )
+            clock.task_planning += time.perf_counter() - t0
+            if candidate is None:
+                break
+            skeleton, tried = candidate, index + 1
+            exhaustible = budget is None or has_next
+            outcome, reason = self._refine(
+                task, index, skeleton, sampler, rng, attempts, clock, exhaustible
+            )
+            if outcome is not None or reason == "budget":
+                break
+
+        drawn = len(attempts)
+        solved = outcome is not None
+        states, params, chosen = outcome if outcome is not None else ([], [], [])
+        counted = drawn if solved or budget is None else budget
+        timings = Timings(
+            task_planning_s=clock.task_planning,
+            sampling_s=clock.sampling,
+            simulation_s=clock.simulation,
+            total_s=time.perf_counter() - start,
+        )
+        return PlanResult(
+            solved=solved,
+            skeleton=skeleton,
+            params=params,
+            states=states,
+            num_samples=counted,
+            num_samples_drawn=drawn,
+            num_skeletons=tried,
+            timings=timings,
+            attempts=attempts,
+            plan_attempts=chosen,
+            failure_reason=None if solved else reason,
+        )
+
+    def _refine(
+        self,
+        task: Task,
+        skeleton_index: int,
+        skeleton: Skeleton,
+        sampler: Sampler,
+        rng: np.random.Generator,
+        attempts: list[SampleAttempt],
+        clock: _Clock,
+        first_step_exhaustible: bool,
+    ) -> tuple[tuple[list[State], list[np.ndarray], list[int]] | None, str]:
+        """Refine one skeleton; returns (states, params, attempt indices) or None and why."""
+        n = len(skeleton)
+        budget = self.config.max_samples_total
+        per_step = self.config.max_samples_per_step
+        states: list[State] = [task.init] + [task.init] * n
+        chosen_params: list[np.ndarray] = [np.empty(0)] * n
+        chosen_attempts = [-1] * n
+        counts = [0] * n
+        if n == 0:
+            solved = task.goal <= self.domain.abstract(task.init)
+            return (([task.init], [], []), "") if solved else (None, "unreachable_goal")
+        i = 0
+        while i < n:
+            if budget is not None and len(attempts) >= budget:
+                return None, "budget"
+            op = skeleton[i]
+            t0 = time.perf_counter()
+            raw, source = sampler.sample(states[i], op, rng)
+            t1 = time.perf_counter()
+            params = op.controller.clip(raw)
+            next_state = self.domain.step(states[i], op, params)
+            valid = next_state is not None and self._passes(next_state, op, task, i == n - 1)
+            clock.sampling += t1 - t0
+            clock.simulation += time.perf_counter() - t1
+            counts[i] += 1
+            attempts.append(SampleAttempt(skeleton_index, i, op, states[i], params, source, valid))
+            if valid:
+                assert next_state is not None
+                states[i + 1] = next_state
+                chosen_params[i] = params
+                chosen_attempts[i] = len(attempts) - 1
+                i += 1
+                continue
+            # Backtrack past every step that has used up its M samples.
+            while counts[i] >= per_step:
+                counts[i] = 0
+                if i == 0:
+                    if first_step_exhaustible:
+                        return None, "skeleton_exhausted"
+                    break  # with a finite B the first step is never exhausted
+                i -= 1
+        return (states, chosen_params, chosen_attempts), ""
+
+    def _passes(self, state: State, op: GroundOperator, task: Task, last: bool) -> bool:
+        atoms = self.domain.abstract(state)
+        return op.add_effects <= atoms and (not last or task.goal <= atoms)
