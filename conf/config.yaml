@@ -5,13 +5,26 @@ defaults:
   - sampler: uniform
   - planner: default
   - logger: none
+  - model: diffusion
+  - nsrt: default
+  - trainer: cpu
   - _self_
   - experiment: solve
 
 seed: 0            # drives every random generator of the run
+torch_threads: 1   # torch intra-op threads (tiny networks: 1 is fastest; null = torch default)
 num_problems: 20
 render_plans: 1    # PNGs of the first N solved plans
 progress: true     # tqdm progress bar
+
+# Aux-signal normalization n_d (estimated by simulation, cached per domain set and seed).
+aux_norm:
+  num_problems: 20
+  states_per_problem: 50
+  params_per_state: 4
+  num_pairs: 20000
+  max_samples_total: 2000
+  cache_dir: ${hydra:runtime.cwd}/outputs/cache
 
 runner: ???        # set by the experiment config (dotted path of run(cfg, run_dir))
 

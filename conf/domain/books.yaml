@@ -1,5 +1,6 @@
 # Books (paper appendix): 4-5 books packed onto one shelf.
-# Calibrated with sampler=uniform, B=10000, M=100 (see README "Calibration").
+# Calibrated with sampler=uniform, B=10000, M=100, 50 problems, seed 0 (docs/planar_suite.md):
+# 88% solved, ~1,900 samples per solved problem; the paper's ranges as is.
 _target_: tamp_ll.domains.planar.books.BooksDomain
 num_objects: [4, 5]
 object_width: [0.5, 1.0]

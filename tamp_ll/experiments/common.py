@@ -2,20 +2,21 @@
 
 from __future__ import annotations
 
+import inspect
 import json
-import os
 import random
-import tempfile
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
+from tqdm import tqdm
 
 from tamp_ll.core.interfaces import Domain, Sampler
-from tamp_ll.planning.sesame import PlannerConfig, PlannerConfigError, PlanResult
+from tamp_ll.core.structs import Task
+from tamp_ll.planning.sesame import PlannerConfig, PlannerConfigError, PlanResult, SeSamEPlanner
 
 
 class ConfigError(ValueError):
@@ -29,8 +30,9 @@ def _instantiate(node: DictConfig, what: str, **kwargs: Any) -> Any:
     try:
         return instantiate(node, **kwargs)
     except InstantiationException as exc:
-        # Hydra wraps the constructor's own message; keep only that last line.
-        message = str(exc).strip().splitlines()[-1]
+        # Hydra wraps the constructor's exception; report that one, on one line.
+        cause = exc.__cause__ if exc.__cause__ is not None else exc
+        message = " ".join(str(cause).split())
         raise ConfigError(f"bad {what} config: {message}") from exc
 
 
@@ -39,9 +41,24 @@ def build_domain(cfg: DictConfig) -> Domain:
     return _instantiate(cfg.domain, "domain")
 
 
-def build_sampler(cfg: DictConfig, domain: Domain) -> Sampler:
-    """Instantiate `cfg.sampler` for a domain."""
-    return _instantiate(cfg.sampler, "sampler")
+def build_sampler(cfg: DictConfig, domain: Domain, **kwargs: Any) -> Sampler:
+    """Instantiate `cfg.sampler`, handing it the domain when its constructor takes one."""
+    from hydra.utils import get_class
+
+    target = get_class(cfg.sampler._target_)
+    if "domain" in inspect.signature(target).parameters:
+        kwargs["domain"] = domain
+    return _instantiate(cfg.sampler, "sampler", **kwargs)
+
+
+def build_trainer_settings(cfg: DictConfig):  # noqa: ANN201 - TrainerSettings (imports torch)
+    """`cfg.trainer` as validated settings."""
+    from tamp_ll.learning.fitting import TrainerSettings
+
+    try:
+        return TrainerSettings(**OmegaConf.to_container(cfg.trainer, resolve=True))
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"bad trainer config: {exc}") from exc
 
 
 def build_planner_config(cfg: DictConfig) -> PlannerConfig:
@@ -66,15 +83,17 @@ def positive_int(cfg: DictConfig, key: str) -> int:
     return value
 
 
-def seed_everything(seed: int) -> None:
-    """Seed Python, NumPy and (if loaded) torch from one integer."""
+def seed_everything(seed: int, torch_threads: int | None = None) -> None:
+    """Seed Python, NumPy and torch from one integer (and cap torch's intra-op threads)."""
+    import torch
+
     random.seed(seed)
     np.random.seed(seed % 2**32)
-    try:
-        import torch
-    except ImportError:  # pragma: no cover - torch is a dependency
-        return
     torch.manual_seed(seed)
+    if torch_threads:
+        # The reverse process is a chain of tiny matrix products: extra threads only add
+        # synchronization, and they fight parallel Hydra jobs for the cores.
+        torch.set_num_threads(int(torch_threads))
 
 
 def problem_rngs(
@@ -85,20 +104,6 @@ def problem_rngs(
         np.random.default_rng([seed, stream, index, 0]),
         np.random.default_rng([seed, stream, index, 1]),
     )
-
-
-def write_json_atomic(path: Path, data: Any) -> None:
-    """Write JSON through a temporary file and a rename, so readers never see half a file."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            json.dump(data, f, indent=2, sort_keys=True)
-            f.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def problem_record(index: int, domain_name: str, result: PlanResult) -> dict[str, Any]:
@@ -135,6 +140,47 @@ class MetricsWriter:
     def close(self) -> None:
         """Close the file."""
         self._file.close()
+
+
+def plan_problems(
+    planner: SeSamEPlanner,
+    domain: Domain,
+    sampler: Sampler,
+    seed: int,
+    indices: Iterable[int],
+    stream: int,
+    writer: MetricsWriter | None = None,
+    logger: Any = None,
+    render_dir: Path | None = None,
+    render_plans: int = 0,
+    desc: str = "plan",
+    progress: bool = True,
+    on_result: Callable[[int, Task, PlanResult], None] | None = None,
+) -> tuple[list[dict[str, Any]], list[str]]:
+    """Plan the problems of one seeded stream; returns (records, rendered image names)."""
+    records: list[dict[str, Any]] = []
+    images: list[str] = []
+    indices = list(indices)
+    bar = tqdm(indices, desc=desc, disable=not progress)
+    for index in bar:
+        task_rng, plan_rng = problem_rngs(seed, index, stream)
+        task = domain.sample_task(task_rng)
+        result = planner.solve(task, sampler, plan_rng)
+        record = problem_record(index, task.domain or domain.name, result)
+        records.append(record)
+        if writer is not None:
+            writer.write(record)
+        if logger is not None:
+            logger.log(record, step=len(records) - 1)
+        if on_result is not None:
+            on_result(index, task, result)
+        if render_dir is not None and result.solved and len(images) < render_plans:
+            image = render_dir / f"plan_{index:04d}.png"
+            domain.render(task.init, image, result.plan_steps)
+            images.append(image.name)
+        solved = sum(r["solved"] for r in records)
+        bar.set_postfix(solved=f"{solved}/{len(records)}", samples=record["num_samples"])
+    return records, images
 
 
 def summarize(records: Iterable[dict[str, Any]], wall_time_s: float) -> dict[str, Any]:

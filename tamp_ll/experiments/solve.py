@@ -8,20 +8,18 @@ from pathlib import Path
 from typing import Any
 
 from omegaconf import DictConfig
-from tqdm import tqdm
 
+from tamp_ll.core.io import write_json_atomic
 from tamp_ll.experiments.common import (
     MetricsWriter,
     build_domain,
     build_logger,
     build_planner_config,
     build_sampler,
+    plan_problems,
     positive_int,
-    problem_record,
-    problem_rngs,
     seed_everything,
     summarize,
-    write_json_atomic,
 )
 from tamp_ll.planning.sesame import SeSamEPlanner
 
@@ -35,33 +33,31 @@ def run(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     domain = build_domain(cfg)
     sampler = build_sampler(cfg, domain)
     seed = int(cfg.seed)
-    seed_everything(seed)
+    seed_everything(seed, cfg.torch_threads)
     planner = SeSamEPlanner(domain, planner_config)
     logger = build_logger(cfg, run_dir)
     writer = MetricsWriter(run_dir / "metrics.jsonl")
-    records, images = [], []
     start = time.perf_counter()
     try:
-        bar = tqdm(range(num_problems), desc=f"solve {domain.name}", disable=not cfg.progress)
-        for index in bar:
-            task_rng, plan_rng = problem_rngs(seed, index)
-            task = domain.sample_task(task_rng)
-            result = planner.solve(task, sampler, plan_rng)
-            record = problem_record(index, task.domain or domain.name, result)
-            records.append(record)
-            writer.write(record)
-            logger.log(record, step=index)
-            if result.solved and len(images) < int(cfg.render_plans):
-                image = run_dir / f"plan_{index:04d}.png"
-                domain.render(task.init, image, result.plan_steps)
-                images.append(image.name)
-            solved = sum(r["solved"] for r in records)
-            bar.set_postfix(solved=f"{solved}/{len(records)}", samples=record["num_samples"])
+        records, images = plan_problems(
+            planner,
+            domain,
+            sampler,
+            seed,
+            range(num_problems),
+            stream=0,
+            writer=writer,
+            logger=logger,
+            render_dir=run_dir,
+            render_plans=int(cfg.render_plans),
+            desc=f"solve {domain.name}",
+            progress=bool(cfg.progress),
+        )
         summary = summarize(records, time.perf_counter() - start)
         summary.update(
             experiment="solve",
             domain=domain.name,
-            sampler=type(sampler).__name__,
+            sampler=sampler.describe(),
             seed=seed,
             planner=planner_config.__dict__,
             plan_images=images,

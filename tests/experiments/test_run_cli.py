@@ -124,6 +124,7 @@ def test_wandb_logger_writes_an_offline_run_into_the_run_dir(tmp_path):
         ("planner.max_samples_per_step=200", "exceeds"),
         ("planner.task_planner=astar", "task_planner"),
         ("num_problems=0", "num_problems"),
+        ("domain.num_objects=[5,4]", "object count range [5, 4]"),
     ],
 )
 def test_bad_overrides_exit_nonzero_with_one_line(override, fragment, tmp_path):

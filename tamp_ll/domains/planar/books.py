@@ -12,8 +12,10 @@ from tamp_ll.domains.planar.world import (
     MOVABLE,
     RECT_FEATURES,
     PlanarDomain,
+    as_count_range,
     as_range,
     corners_of,
+    sample_count,
 )
 
 BOOK = Type("book", RECT_FEATURES, MOVABLE)
@@ -39,7 +41,7 @@ class BooksDomain(PlanarDomain):
         obstacle_size: Sequence[float] = (0.5, 1.5),
     ) -> None:
         super().__init__(num_obstacles, obstacle_size)
-        self.num_objects = (int(num_objects[0]), int(num_objects[1]))
+        self.num_objects = as_count_range(num_objects)
         self.object_width = as_range(object_width)
         self.object_length = as_range(object_length)
         self.container_width = as_range(container_width)
@@ -56,7 +58,7 @@ class BooksDomain(PlanarDomain):
             return None
         occupied = [corners_of(shelf_vec)]
         books = {}
-        count = int(rng.integers(self.num_objects[0], self.num_objects[1] + 1))
+        count = sample_count(rng, self.num_objects)
         for i in range(count):
             vec = self.place_rect(
                 rng,

@@ -2,7 +2,8 @@
 
 Every planar domain subclasses `PlanarDomain` and only supplies its types, a problem
 generator and, where it differs, the rules of `contains`, `pick_allowed` and
-`nav_reference`. The controllers and operators are the same for all of them, so a generic
+`nav_reference`, the generator's `approach_zone` and the drawing hooks `outline` and
+`draw_extras`. The controllers and operators are the same for all of them, so a generic
 sampler per controller is meaningful across domains.
 """
 
@@ -115,6 +116,9 @@ OPERATORS = _operators()
 CAT_OBJECT = 0b01
 CAT_CONTAINER = 0b10
 COLLISION_TOL = 1e-6
+# `against_wall` leaves this hair of a gap so rounding never puts a corner outside the room.
+WALL_FLUSH_GAP = 1e-9
+SCATTER_TRIES = 50  # layouts tried per object when its approach zone is blocked
 
 
 def rect_pose(vec: np.ndarray) -> tuple[float, float, float, float, float]:
@@ -208,6 +212,19 @@ class Range:
         return float(rng.uniform(self.low, self.high))
 
 
+def as_count_range(value: Sequence[int]) -> tuple[int, int]:
+    """Accept [low, high] object counts from configs (both inclusive)."""
+    low, high = (int(v) for v in value)
+    if not 1 <= low <= high:
+        raise ValueError(f"object count range [{low}, {high}] needs 1 <= low <= high")
+    return low, high
+
+
+def sample_count(rng: np.random.Generator, counts: tuple[int, int]) -> int:
+    """Uniform integer in an inclusive count range."""
+    return int(rng.integers(counts[0], counts[1] + 1))
+
+
 def as_range(value: Sequence[float] | Range) -> Range:
     """Accept [low, high] lists from configs."""
     if isinstance(value, Range):
@@ -259,6 +276,14 @@ class PlanarDomain(Domain):
         """Point of `obj` (in its frame) that NavigateTo's aux distance refers to."""
         vec = state[obj]
         return geo.nearest_point_on_rect(target_local, float(vec[W]), float(vec[L]))
+
+    def approach_zone(self, type_: Type, vec: np.ndarray) -> np.ndarray | None:
+        """Floor polygon a generator keeps free so the object can be grasped; none by default."""
+        return None
+
+    def outline(self, state: State, obj: Object) -> np.ndarray:
+        """Polygon drawn for an entity (world frame); its rectangle by default."""
+        return corners_of(state[obj])
 
     # ----- simulation -----------------------------------------------------------------
     def step(self, state: State, ground_op: GroundOperator, params: np.ndarray) -> State | None:
@@ -472,19 +497,70 @@ class PlanarDomain(Domain):
         yaw: float | None = None,
         gap: float = 0.0,
         tries: int = 200,
+        wall_gap: float = 0.0,
     ) -> np.ndarray | None:
-        """A random pose in the room that overlaps none of the `occupied` polygons."""
+        """A random pose in the room that overlaps none of the `occupied` polygons.
+
+        `gap` is the clearance kept from `occupied`, `wall_gap` the clearance from the walls.
+        """
         for _ in range(tries):
             angle = float(rng.uniform(-math.pi, math.pi)) if yaw is None else yaw
             x, y = rng.uniform(0.0, geo.ROOM_SIZE, size=2)
             vec = PlanarDomain.rect(float(x), float(y), w, l, angle)
             corners = corners_of(vec)
-            if not geo.polygon_in_room(corners):
+            if np.any(corners < wall_gap) or np.any(corners > geo.ROOM_SIZE - wall_gap):
                 continue
             if any(geo.polygons_overlap(corners, other, gap) for other in occupied):
                 continue
             return vec
         return None
+
+    def scatter_movables(
+        self,
+        rng: np.random.Generator,
+        type_: Type,
+        count: int,
+        width: Range,
+        length: Range | None,
+        occupied: list[np.ndarray],
+        gap: float,
+    ) -> dict[Object, np.ndarray] | None:
+        """`count` objects named `<type><i>` on the free floor; `length=None` makes squares.
+
+        Each object's `approach_zone` (if any) must lie in the room and stay clear too; the
+        object's corners and its zone are appended to `occupied`.
+        """
+        result = {}
+        for i in range(count):
+            w = width.sample(rng)
+            l = w if length is None else length.sample(rng)
+            for _ in range(SCATTER_TRIES):
+                vec = self.place_rect(rng, w, l, occupied, gap=gap)
+                if vec is None:
+                    return None
+                zone = self.approach_zone(type_, vec)
+                if zone is None:
+                    break
+                if geo.polygon_in_room(zone) and not any(
+                    geo.polygons_overlap(zone, other) for other in occupied
+                ):
+                    occupied.append(zone)
+                    break
+            else:
+                return None
+            result[Object(f"{type_.name}{i}", type_)] = vec
+            occupied.append(corners_of(vec))
+        return result
+
+    @staticmethod
+    def against_wall(rng: np.random.Generator, w: float, l: float) -> np.ndarray:
+        """A rectangle flush with a random wall, its length along the wall, local -x facing it."""
+        yaw = float(rng.integers(4)) * math.pi / 2
+        half_room = geo.ROOM_SIZE / 2
+        offset = float(rng.uniform(-(half_room - l / 2), half_room - l / 2))
+        local = np.array([-(half_room - w / 2 - WALL_FLUSH_GAP), offset])
+        center = np.full(2, half_room) + geo.rotation(yaw) @ local
+        return PlanarDomain.rect(float(center[0]), float(center[1]), w, l, yaw)
 
     def scatter_obstacles(
         self, rng: np.random.Generator, occupied: list[np.ndarray]
@@ -526,9 +602,14 @@ class PlanarDomain(Domain):
         movables: dict[Object, np.ndarray],
         containers: dict[Object, np.ndarray],
         goal_container: Object,
+        occupied: list[np.ndarray] | None = None,
     ) -> Task | None:
-        """Add clutter and the robot, and set the goal: every movable In the container."""
-        occupied = [corners_of(v) for v in (*movables.values(), *containers.values())]
+        """Add clutter and the robot, and set the goal: every movable In the container.
+
+        `occupied` (default: the movables' and containers' corners) is what clutter avoids.
+        """
+        if occupied is None:
+            occupied = [corners_of(v) for v in (*movables.values(), *containers.values())]
         obstacles = self.scatter_obstacles(rng, occupied)
         if obstacles is None:
             return None

@@ -1,0 +1,6 @@
+# Generic diffusion sampler per controller, pooled over types and domains.
+# Needs a trained bank: sampler.checkpoint=<run dir of experiment=offline>/bank.pt
+_target_: tamp_ll.samplers.bank.BankSampler
+mode: generic
+checkpoint: null
+candidate_batch_size: null   # null: model.candidate_batch_size of the bank

@@ -1,0 +1,147 @@
+"""Cups: square cups, grasped only across their handle edge, go into a cupboard against a wall."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from tamp_ll.core.structs import Object, State, Task, Type
+from tamp_ll.domains.planar import geometry as geo
+from tamp_ll.domains.planar.world import (
+    CONTAINER,
+    MOVABLE,
+    RECT_FEATURES,
+    ROBOT,
+    YAW,
+    L,
+    PlanarDomain,
+    W,
+    as_count_range,
+    as_range,
+    corners_of,
+    sample_count,
+)
+
+CUP = Type("cup", RECT_FEATURES, MOVABLE)
+CUPBOARD = Type("cupboard", RECT_FEATURES, CONTAINER)
+
+# The handle is the cup's local +x edge. A grasp must cross that edge and leave the gripper
+# tip at most HANDLE_BAND behind it, holding the cup at |theta| <= MAX_HOLD_ANGLE.
+HANDLE_BAND = 0.2
+MAX_HOLD_ANGLE = math.pi / 6
+# Generated layouts keep a robot-sized square this far in front of every handle free.
+HANDLE_CLEARANCE = 0.25
+HANDLE_COLOR = "black"
+HANDLE_LINE_WIDTH = 4.0
+
+
+def handle_edge(w: float, l: float) -> tuple[np.ndarray, np.ndarray]:
+    """End points of the handle edge in the cup's frame."""
+    return np.array([w / 2, -l / 2]), np.array([w / 2, l / 2])
+
+
+def crosses_handle(base_local: np.ndarray, tip_local: np.ndarray, w: float, l: float) -> bool:
+    """The gripper segment (cup frame) enters the cup through its handle edge."""
+    if base_local[0] <= w / 2 or tip_local[0] >= w / 2:
+        return False
+    t = (base_local[0] - w / 2) / (base_local[0] - tip_local[0])
+    y_cross = base_local[1] + t * (tip_local[1] - base_local[1])
+    return abs(y_cross) <= l / 2
+
+
+class CupsDomain(PlanarDomain):
+    """4-5 square cups into a cupboard flush with a wall; cups are held by their handle."""
+
+    name = "cups"
+    object_types = (CUP,)
+    container_types = (CUPBOARD,)
+
+    def __init__(
+        self,
+        num_objects: Sequence[int] = (4, 5),
+        object_size: Sequence[float] = (0.5, 1.0),
+        container_width: Sequence[float] = (2.0, 5.0),
+        container_length: Sequence[float] = (5.0, 10.0),
+        handle_band: float = HANDLE_BAND,
+        max_hold_angle: float = MAX_HOLD_ANGLE,
+        handle_clearance: float = HANDLE_CLEARANCE,
+        object_gap: float = 0.5,
+        num_obstacles: int = 0,
+        obstacle_size: Sequence[float] = (0.5, 1.5),
+    ) -> None:
+        super().__init__(num_obstacles, obstacle_size)
+        self.num_objects = as_count_range(num_objects)
+        self.object_size = as_range(object_size)
+        self.container_width = as_range(container_width)
+        self.container_length = as_range(container_length)
+        self.handle_band = float(handle_band)
+        self.max_hold_angle = float(max_hold_angle)
+        self.handle_clearance = float(handle_clearance)
+        self.object_gap = float(object_gap)
+
+    def pick_allowed(self, state: State, obj: Object, tip_local: np.ndarray, theta: float) -> bool:
+        """Across the handle edge, tip within the handle band, small holding angle."""
+        if abs(theta) > self.max_hold_angle:
+            return False
+        w, l = float(state[obj][W]), float(state[obj][L])
+        if tip_local[0] < w / 2 - self.handle_band:
+            return False
+        robot = state[ROBOT]
+        base = geo.gripper_base(float(robot[0]), float(robot[1]), float(robot[2]))
+        base_local = geo.to_frame(base, state[obj][:2], float(state[obj][YAW]))
+        return crosses_handle(base_local, tip_local, w, l)
+
+    def approach_zone(self, type_: Type, vec: np.ndarray) -> np.ndarray | None:
+        """For a cup, a robot-sized square in front of its handle, kept free of clutter."""
+        if not type_.is_subtype_of(CUP):
+            return None
+        w = float(vec[W])
+        center = geo.from_frame(
+            np.array([w / 2 + geo.ROBOT_RADIUS + self.handle_clearance, 0.0]),
+            vec[:2],
+            float(vec[YAW]),
+        )
+        side = 2 * geo.ROBOT_RADIUS
+        return geo.rect_corners(float(center[0]), float(center[1]), side, side, float(vec[YAW]))
+
+    def nav_reference(self, state: State, obj: Object, target_local: np.ndarray) -> np.ndarray:
+        """For a cup, the nearest point of its handle edge; otherwise of the outline."""
+        if not obj.type.is_subtype_of(CUP):
+            return super().nav_reference(state, obj, target_local)
+        a, b = handle_edge(float(state[obj][W]), float(state[obj][L]))
+        return geo.nearest_point_on_segment(np.asarray(target_local, dtype=float), a, b)
+
+    def generate(self, rng: np.random.Generator) -> Task | None:
+        """Cupboard flush with a random wall, cups scattered with random headings."""
+        cupboard = Object("cupboard", CUPBOARD)
+        cupboard_vec = self.against_wall(
+            rng, self.container_width.sample(rng), self.container_length.sample(rng)
+        )
+        count = sample_count(rng, self.num_objects)
+        occupied = [corners_of(cupboard_vec)]
+        cups = self.scatter_movables(
+            rng, CUP, count, self.object_size, None, occupied, self.object_gap
+        )
+        if cups is None:
+            return None
+        return self.finish_task(rng, cups, {cupboard: cupboard_vec}, cupboard, occupied)
+
+    def draw_extras(self, ax, state: State) -> None:  # noqa: ANN001 - matplotlib axes
+        """A thick line on each cup's handle edge."""
+        from tamp_ll.domains.planar.render import Z_MOVABLE_MARKS
+
+        for obj in state.objects_of_type(CUP):
+            vec = state[obj]
+            ends = [
+                geo.from_frame(p, vec[:2], float(vec[YAW]))
+                for p in handle_edge(float(vec[W]), float(vec[L]))
+            ]
+            ax.plot(
+                *np.transpose(ends),
+                color=HANDLE_COLOR,
+                lw=HANDLE_LINE_WIDTH,
+                solid_capstyle="butt",
+                zorder=Z_MOVABLE_MARKS,
+            )

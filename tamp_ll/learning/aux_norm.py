@@ -1,0 +1,111 @@
+"""Per-controller aux normalization n_d, estimated by simulation (DESIGN.md §6).
+
+States come from uniform-sampler planning on fresh problems (the states at which each
+controller is actually called); each gets uniform params, and n_d is the RMS difference of
+the aux signals between random pairs.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from tamp_ll.core.interfaces import Domain
+from tamp_ll.core.io import write_json_atomic
+from tamp_ll.planning.sesame import PlannerConfig, SeSamEPlanner
+from tamp_ll.samplers.uniform import UniformSampler
+
+log = logging.getLogger(__name__)
+MIN_NORM = 1e-6  # a constant signal would otherwise divide by zero
+ESTIMATOR_VERSION = 2  # part of the cache key: bump when the estimate changes
+
+
+@dataclass(frozen=True)
+class AuxNormSettings:
+    """How much simulation the estimate uses."""
+
+    num_problems: int = 20
+    states_per_problem: int = 50  # per controller
+    params_per_state: int = 4
+    num_pairs: int = 20_000
+    max_samples_total: int = 2_000
+
+
+def domain_set_key(domain: Domain) -> str:
+    """Name of the set of domains the estimate covers (a suite lists its members)."""
+    members = getattr(domain, "member_names", None)
+    return "+".join(sorted(members)) if members else domain.name
+
+
+def estimate_aux_norm(
+    domain: Domain, seed: int, settings: AuxNormSettings = AuxNormSettings()
+) -> dict[str, np.ndarray]:
+    """n_d per controller: RMS of z_i - z_j over random pairs of (state, uniform params)."""
+    rng = np.random.default_rng([seed, 7])
+    planner = SeSamEPlanner(domain, PlannerConfig(max_samples_total=settings.max_samples_total))
+    signals: dict[str, list[np.ndarray]] = {}
+    for index in range(settings.num_problems):
+        task = domain.sample_task(np.random.default_rng([seed, 7, index]))
+        result = planner.solve(task, UniformSampler(), np.random.default_rng([seed, 8, index]))
+        by_controller: dict[str, list[int]] = {}
+        for i, attempt in enumerate(result.attempts):
+            by_controller.setdefault(attempt.ground_op.controller.name, []).append(i)
+        # Stratified per controller, so late-skeleton controllers (Place) get states too.
+        for indices in by_controller.values():
+            size = min(settings.states_per_problem, len(indices))
+            for i in sorted(rng.choice(indices, size=size, replace=False)):
+                state, op = result.attempts[i].state, result.attempts[i].ground_op
+                controller = op.controller
+                for _ in range(settings.params_per_state):
+                    params = rng.uniform(controller.low_array, controller.high_array)
+                    z = domain.aux_signals(state, op, params)
+                    signals.setdefault(controller.name, []).append(z)
+    norms = {}
+    for name, rows in sorted(signals.items()):
+        z = np.stack(rows)
+        i = rng.integers(0, len(z), settings.num_pairs)
+        j = rng.integers(0, len(z), settings.num_pairs)
+        norms[name] = np.maximum(np.sqrt(np.mean((z[i] - z[j]) ** 2, axis=0)), MIN_NORM)
+    return norms
+
+
+def cache_path(cache_dir: str | Path, domain: Domain, seed: int, settings: AuxNormSettings) -> Path:
+    """Where the estimate for (domain set, seed, settings) is cached."""
+    tag = (
+        f"v{ESTIMATOR_VERSION}-p{settings.num_problems}s{settings.states_per_problem}"
+        f"q{settings.params_per_state}n{settings.num_pairs}b{settings.max_samples_total}"
+    )
+    return Path(cache_dir) / f"aux_norm-{domain_set_key(domain)}-seed{seed}-{tag}.json"
+
+
+def load_or_estimate(
+    domain: Domain, seed: int, cache_dir: str | Path, settings: AuxNormSettings = AuxNormSettings()
+) -> tuple[dict[str, np.ndarray], Path, bool]:
+    """(norms, cache file, whether it came from the cache)."""
+    path = cache_path(cache_dir, domain, seed, settings)
+    if path.exists():
+        try:
+            data = json.loads(path.read_text())
+            return {k: np.asarray(v, dtype=float) for k, v in data["norms"].items()}, path, True
+        except (OSError, ValueError, KeyError) as exc:
+            log.warning("ignoring unreadable aux-norm cache %s (%s); re-estimating", path, exc)
+    norms = estimate_aux_norm(domain, seed, settings)
+    write_json_atomic(
+        path,
+        {
+            "domain_set": domain_set_key(domain),
+            "seed": seed,
+            "settings": settings.__dict__,
+            "norms": {k: v.tolist() for k, v in norms.items()},
+        },
+    )
+    return norms, path, False
+
+
+def format_norms(norms: dict[str, np.ndarray]) -> str:
+    """One line for logs."""
+    return "; ".join(f"{k}: {np.round(v, 3).tolist()}" for k, v in norms.items())

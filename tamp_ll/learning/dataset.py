@@ -1,0 +1,180 @@
+"""Transition data per sampler key, saved to and loaded from compact npz files."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable
+from pathlib import Path
+
+import numpy as np
+
+from tamp_ll.core.io import atomic_path
+from tamp_ll.learning.records import TransitionRecord
+
+FIELDS = ("x", "phi", "z", "valid", "success", "domain")
+
+
+class DatasetError(ValueError):
+    """A dataset file that is missing, corrupt or inconsistent."""
+
+
+class TransitionDataset:
+    """Records grouped by specialized key; generic views pool keys with the same controller."""
+
+    def __init__(self) -> None:
+        self._data: dict[str, dict[str, np.ndarray]] = {}
+        self.controller_of: dict[str, str] = {}
+
+    # ----- building -------------------------------------------------------------------
+    def add(self, records: Iterable[TransitionRecord]) -> None:
+        """Append records."""
+        grouped: dict[str, list[TransitionRecord]] = {}
+        for r in records:
+            grouped.setdefault(r.operator_key, []).append(r)
+        for key, group in grouped.items():
+            controller = group[0].controller
+            if self.controller_of.setdefault(key, controller) != controller:
+                raise DatasetError(f"{key} recorded under two controllers")
+            new = {
+                "x": np.stack([r.x for r in group]).astype(float),
+                "phi": np.stack([r.phi for r in group]).astype(float),
+                "z": np.stack([r.z for r in group]).astype(float),
+                "valid": np.array([r.valid for r in group], dtype=bool),
+                "success": np.array([r.success for r in group], dtype=bool),
+                "domain": np.array([r.domain for r in group], dtype=str),
+            }
+            self._merge(key, new)
+
+    def _merge(self, key: str, new: dict[str, np.ndarray]) -> None:
+        old = self._data.get(key)
+        if old is None:
+            self._data[key] = new
+            return
+        for name in ("x", "phi", "z"):
+            if old[name].shape[1] != new[name].shape[1]:
+                raise DatasetError(
+                    f"{key}: {name} has {new[name].shape[1]} columns, not {old[name].shape[1]}"
+                )
+        self._data[key] = {f: np.concatenate([old[f], new[f]]) for f in FIELDS}
+
+    def extend(self, other: TransitionDataset) -> None:
+        """Append another dataset's records."""
+        for key, arrays in other._data.items():
+            controller = other.controller_of[key]
+            if self.controller_of.setdefault(key, controller) != controller:
+                raise DatasetError(f"{key} recorded under two controllers")
+            self._merge(key, arrays)
+
+    # ----- queries --------------------------------------------------------------------
+    @property
+    def keys(self) -> list[str]:
+        """Specialized keys present, sorted."""
+        return sorted(self._data)
+
+    @property
+    def controllers(self) -> list[str]:
+        """Controllers present (the generic keys), sorted."""
+        return sorted(set(self.controller_of.values()))
+
+    def keys_of(self, controller: str) -> list[str]:
+        """Specialized keys recorded under a controller."""
+        return [k for k in self.keys if self.controller_of[k] == controller]
+
+    def select(self, key: str, field: str = "success") -> dict[str, np.ndarray]:
+        """Arrays of one specialized key, filtered by a boolean field (`success`, `valid`, or
+        `failed` for the invalid samples, or `all`)."""
+        arrays = self._data.get(key)
+        if arrays is None:
+            raise KeyError(key)
+        return {f: v[self._mask(arrays, field)] for f, v in arrays.items()}
+
+    def select_generic(self, controller: str, field: str = "success") -> dict[str, np.ndarray]:
+        """Arrays of every key of a controller, pooled (the generic sampler's data)."""
+        parts = [self.select(k, field) for k in self.keys_of(controller)]
+        if not parts:
+            raise KeyError(controller)
+        return {f: np.concatenate([p[f] for p in parts]) for f in FIELDS}
+
+    @staticmethod
+    def _mask(arrays: dict[str, np.ndarray], field: str) -> np.ndarray:
+        if field == "all":
+            return np.ones(len(arrays["valid"]), dtype=bool)
+        if field == "failed":
+            return ~arrays["valid"]
+        return arrays[field]
+
+    def count(self, key: str, field: str = "success") -> int:
+        """Number of records of a key passing a filter (0 for unknown keys)."""
+        arrays = self._data.get(key)
+        return 0 if arrays is None else int(self._mask(arrays, field).sum())
+
+    def counts(self) -> dict[str, dict[str, int]]:
+        """Per key: all, valid, success and failed record counts."""
+        return {
+            k: {f: self.count(k, f) for f in ("all", "valid", "success", "failed")}
+            for k in self.keys
+        }
+
+    def __len__(self) -> int:
+        return sum(len(a["valid"]) for a in self._data.values())
+
+    # ----- files ----------------------------------------------------------------------
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        """Flat npz-ready arrays plus a JSON index."""
+        index = {"keys": self.keys, "controller_of": self.controller_of, "version": 1}
+        arrays = {"index": np.array(json.dumps(index))}
+        for i, key in enumerate(self.keys):
+            for f in FIELDS:
+                arrays[f"k{i}_{f}"] = self._data[key][f]
+        return arrays
+
+    def save(self, path: str | Path) -> None:
+        """Write atomically (temporary file, then rename)."""
+        with atomic_path(path) as tmp, tmp.open("wb") as f:
+            np.savez_compressed(f, **self.to_arrays())
+
+    @classmethod
+    def load(cls, path: str | Path) -> TransitionDataset:
+        """Read a file written by `save`."""
+        path = Path(path)
+        if not path.exists():
+            raise DatasetError(f"dataset file not found: {path}")
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                index = json.loads(str(data["index"]))
+                dataset = cls()
+                for i, key in enumerate(index["keys"]):
+                    dataset._data[key] = {f: data[f"k{i}_{f}"] for f in FIELDS}
+                    dataset.controller_of[key] = index["controller_of"][key]
+        except (OSError, ValueError, KeyError, json.JSONDecodeError) as exc:
+            raise DatasetError(f"corrupt dataset file {path}: {exc}") from exc
+        return dataset
+
+
+class TransitionStore:
+    """A folder of dataset chunks: each append is one new file, written atomically."""
+
+    def __init__(self, root: str | Path) -> None:
+        self.root = Path(root)
+
+    def chunks(self) -> list[Path]:
+        """Chunk files in append order."""
+        return sorted(self.root.glob("chunk-*.npz"))
+
+    def append(self, records: Iterable[TransitionRecord] | TransitionDataset) -> Path:
+        """Write the records as the next chunk; a crash leaves earlier chunks intact."""
+        dataset = records if isinstance(records, TransitionDataset) else TransitionDataset()
+        if not isinstance(records, TransitionDataset):
+            dataset.add(records)
+        existing = self.chunks()
+        number = int(existing[-1].stem.split("-")[1]) + 1 if existing else 0
+        path = self.root / f"chunk-{number:06d}.npz"
+        dataset.save(path)
+        return path
+
+    def load(self) -> TransitionDataset:
+        """All chunks merged."""
+        merged = TransitionDataset()
+        for path in self.chunks():
+            merged.extend(TransitionDataset.load(path))
+        return merged

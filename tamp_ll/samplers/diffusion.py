@@ -1,0 +1,247 @@
+"""A conditional DDPM over controller parameters with an auxiliary geometric head (DESIGN.md §6)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+from typing import Any
+
+import lightning as L
+import numpy as np
+import torch
+from torch import nn
+
+from tamp_ll.learning.fitting import TrainerSettings, fit_module
+from tamp_ll.samplers.scaling import as_tensor, box_to_unit, fit_range, unit_to_box
+
+MIN_TIME_EMBEDDING_DIM = 8
+
+
+@dataclass(frozen=True)
+class DiffusionConfig:
+    """Hyperparameters of `conf/model/diffusion.yaml`."""
+
+    hidden_dim: int = 256
+    num_hidden_layers: int = 2
+    num_diffusion_steps: int = 100
+    cosine_s: float = 0.008
+    beta_min: float = 1e-4
+    beta_max: float = 0.9999
+    learning_rate: float = 1e-3
+    batch_size: int = 512
+    epochs: int = 1000
+    replay_epochs: int = 100
+    aux_loss_weight: float = 1.0
+    time_embedding_dim: int | None = None  # None: the feature dimension (at least 8)
+    candidate_batch_size: int = 25
+
+    @classmethod
+    def from_dict(cls, values: dict[str, Any]) -> DiffusionConfig:
+        """Build from a config mapping, naming any unknown key."""
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(values) - known)
+        if unknown:
+            raise ValueError(f"unknown model setting(s): {', '.join(unknown)}")
+        config = cls(**values)
+        for name in ("hidden_dim", "num_hidden_layers", "num_diffusion_steps", "batch_size"):
+            if getattr(config, name) <= 0:
+                raise ValueError(f"model.{name} must be positive, got {getattr(config, name)}")
+        if config.epochs < 0 or config.replay_epochs < 0:
+            raise ValueError("model.epochs and model.replay_epochs must be non-negative")
+        return config
+
+
+def cosine_betas(num_steps: int, s: float, beta_min: float, beta_max: float) -> np.ndarray:
+    """Nichol & Dhariwal's cosine schedule, betas clipped to [beta_min, beta_max]."""
+    t = np.arange(num_steps + 1, dtype=np.float64) / num_steps
+    f = np.cos((t + s) / (1 + s) * math.pi / 2) ** 2
+    alpha_bar = f / f[0]
+    betas = 1.0 - alpha_bar[1:] / alpha_bar[:-1]
+    return np.clip(betas, beta_min, beta_max)
+
+
+def sinusoidal_embedding(t: torch.Tensor, dim: int) -> torch.Tensor:
+    """Transformer-style embedding of integer time steps, (n,) -> (n, dim)."""
+    half = dim // 2
+    freqs = torch.exp(-math.log(10_000.0) * torch.arange(half, device=t.device) / max(half, 1))
+    angles = t.float()[:, None] * freqs[None, :]
+    emb = torch.cat([torch.sin(angles), torch.cos(angles)], dim=1)
+    if dim % 2:
+        emb = torch.cat([emb, emb.new_zeros(emb.shape[0], 1)], dim=1)
+    return emb
+
+
+class DiffusionSampler(L.LightningModule):
+    """Noise head and aux head over a shared MLP trunk of [scaled x, phi_t, emb(t)].
+
+    The aux head reads the trunk at (x, clean phi, t = 0) and predicts the aux signals z;
+    its error at planning time measures how well the model knows that region.
+    """
+
+    def __init__(
+        self,
+        x_dim: int,
+        phi_dim: int,
+        z_dim: int,
+        param_low: list[float],
+        param_high: list[float],
+        config: dict[str, Any] | None = None,
+    ) -> None:
+        super().__init__()
+        self.save_hyperparameters()
+        self.config = DiffusionConfig.from_dict(config or {})
+        cfg = self.config
+        self.x_dim, self.phi_dim, self.z_dim = x_dim, phi_dim, z_dim
+        # The paper embeds t with the feature dimension; at least 8 so tiny inputs still
+        # resolve 100 steps.
+        self.time_dim = cfg.time_embedding_dim or max(x_dim, MIN_TIME_EMBEDDING_DIM)
+        layers: list[nn.Module] = []
+        width = x_dim + phi_dim + self.time_dim
+        for _ in range(cfg.num_hidden_layers):
+            layers += [nn.Linear(width, cfg.hidden_dim), nn.ReLU()]
+            width = cfg.hidden_dim
+        self.trunk = nn.Sequential(*layers)
+        self.noise_head = nn.Linear(width, phi_dim)
+        self.aux_head = nn.Linear(width, z_dim)
+        betas = torch.tensor(
+            cosine_betas(cfg.num_diffusion_steps, cfg.cosine_s, cfg.beta_min, cfg.beta_max),
+            dtype=torch.float32,
+        )
+        alpha_bar = torch.cat([torch.ones(1), torch.cumprod(1.0 - betas, dim=0)])
+        self.register_buffer("betas", torch.cat([torch.zeros(1), betas]))  # index 1..T
+        self.register_buffer("alpha_bar", alpha_bar)  # index 0..T, alpha_bar[0] = 1
+        self.register_buffer("param_low", torch.tensor(param_low, dtype=torch.float64))
+        self.register_buffer("param_high", torch.tensor(param_high, dtype=torch.float64))
+        # Ranges of x and z, fitted at the first fit and then kept (DESIGN.md §6).
+        self.register_buffer("x_low", torch.zeros(x_dim, dtype=torch.float64))
+        self.register_buffer("x_span", torch.ones(x_dim, dtype=torch.float64))
+        self.register_buffer("z_low", torch.zeros(z_dim, dtype=torch.float64))
+        self.register_buffer("z_span", torch.ones(z_dim, dtype=torch.float64))
+        self.register_buffer("is_fitted", torch.zeros((), dtype=torch.bool))
+        self.num_fitted_records = 0
+
+    # ----- network --------------------------------------------------------------------
+    def _features(self, x: torch.Tensor, phi: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
+        return self.trunk(torch.cat([x, phi, sinusoidal_embedding(t, self.time_dim)], dim=1))
+
+    def predict_noise(self, x: torch.Tensor, phi_t: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
+        """Noise estimate at diffusion step t (scaled inputs)."""
+        return self.noise_head(self._features(x, phi_t, t))
+
+    def predict_aux_scaled(self, x: torch.Tensor, phi: torch.Tensor) -> torch.Tensor:
+        """Aux prediction at t = 0 with clean phi (scaled inputs and output)."""
+        t = torch.zeros(x.shape[0], dtype=torch.long, device=x.device)
+        return self.aux_head(self._features(x, phi, t))
+
+    # ----- training -------------------------------------------------------------------
+    def training_step(self, batch: tuple[torch.Tensor, ...], batch_idx: int) -> torch.Tensor:
+        """Noise MSE at a random step plus aux MSE at t = 0."""
+        x, phi0, z = batch
+        steps = self.config.num_diffusion_steps
+        t = torch.randint(1, steps + 1, (x.shape[0],), device=x.device)
+        noise = torch.randn_like(phi0)
+        a = self.alpha_bar[t][:, None]
+        phi_t = a.sqrt() * phi0 + (1 - a).sqrt() * noise
+        noise_loss = nn.functional.mse_loss(self.predict_noise(x, phi_t, t), noise)
+        aux_loss = nn.functional.mse_loss(self.predict_aux_scaled(x, phi0), z)
+        return noise_loss + self.config.aux_loss_weight * aux_loss
+
+    def configure_optimizers(self) -> torch.optim.Optimizer:
+        """Adam with PyTorch defaults apart from the learning rate."""
+        return torch.optim.Adam(self.parameters(), lr=self.config.learning_rate)
+
+    def scale_x(self, x: np.ndarray) -> torch.Tensor:
+        """Features -> network input."""
+        return as_tensor((np.asarray(x, dtype=float) - self.x_low.numpy()) / self.x_span.numpy())
+
+    def scale_z(self, z: np.ndarray) -> torch.Tensor:
+        """Aux signals -> aux-head target."""
+        return as_tensor((np.asarray(z, dtype=float) - self.z_low.numpy()) / self.z_span.numpy())
+
+    def scale_phi(self, phi: np.ndarray) -> torch.Tensor:
+        """Params in the box -> [-1, 1]."""
+        return as_tensor(box_to_unit(phi, self.param_low.numpy(), self.param_high.numpy()))
+
+    def fit_data(
+        self,
+        x: np.ndarray,
+        phi: np.ndarray,
+        z: np.ndarray,
+        epochs: int,
+        seed: int,
+        trainer: TrainerSettings | None = None,
+    ) -> None:
+        """Fit on records (fitting the x / z ranges the first time only)."""
+        if not bool(self.is_fitted):
+            for name, values in (("x", x), ("z", z)):
+                low, span = getattr(self, f"{name}_low"), getattr(self, f"{name}_span")
+                fitted_low, fitted_span = fit_range(values)
+                low.copy_(torch.as_tensor(fitted_low))
+                span.copy_(torch.as_tensor(fitted_span))
+        tensors = (self.scale_x(x), self.scale_phi(phi), self.scale_z(z))
+        if epochs > 0:
+            fit_module(self, tensors, epochs, self.config.batch_size, seed, trainer)
+        self.is_fitted.fill_(True)
+        self.num_fitted_records = int(len(x))
+        self.eval()
+
+    # ----- sampling -------------------------------------------------------------------
+    def _noise_predictor(self, xs: torch.Tensor):  # noqa: ANN202 - closure
+        """predict_noise with x fixed: the first layer's x and t terms are computed once.
+
+        Same weights and result as `predict_noise`, about 4x faster on a CPU, where the
+        reverse process is dominated by per-operation overhead.
+        """
+        first = self.trunk[0]
+        w_x, w_phi, w_t = first.weight.split([self.x_dim, self.phi_dim, self.time_dim], dim=1)
+        base = xs @ w_x.T + first.bias
+        steps = torch.arange(self.config.num_diffusion_steps + 1)
+        time_terms = sinusoidal_embedding(steps, self.time_dim) @ w_t.T
+        rest = self.trunk[1:]
+
+        def predict(phi: torch.Tensor, step: int) -> torch.Tensor:
+            return self.noise_head(rest(base + phi @ w_phi.T + time_terms[step]))
+
+        return predict
+
+    @torch.inference_mode()
+    def sample(self, x: np.ndarray, generator: torch.Generator) -> np.ndarray:
+        """One ancestral-sampling draw per row of x (n, x_dim) -> params (n, phi_dim) in the box."""
+        xs = self.scale_x(np.atleast_2d(x))
+        n = xs.shape[0]
+        predict = self._noise_predictor(xs)
+        phi = torch.randn(n, self.phi_dim, generator=generator)
+        betas = self.betas.double().tolist()
+        alpha_bar = self.alpha_bar.double().tolist()
+        for step in range(self.config.num_diffusion_steps, 0, -1):
+            eps = predict(phi, step)
+            a_t, a_prev, beta = alpha_bar[step], alpha_bar[step - 1], betas[step]
+            # Predict the clean params, clip them to the box, then take the posterior mean.
+            phi0 = ((phi - math.sqrt(1 - a_t) * eps) / math.sqrt(a_t)).clamp_(-1.0, 1.0)
+            phi = (math.sqrt(a_prev) * beta / (1 - a_t)) * phi0 + (
+                math.sqrt(1 - beta) * (1 - a_prev) / (1 - a_t)
+            ) * phi
+            if step > 1:
+                std = math.sqrt(beta * (1 - a_prev) / (1 - a_t))
+                phi = phi + std * torch.randn(n, self.phi_dim, generator=generator)
+        scaled = phi.clamp(-1.0, 1.0).double().numpy()
+        return unit_to_box(scaled, self.param_low.numpy(), self.param_high.numpy())
+
+    @torch.inference_mode()
+    def predict_aux(self, x: np.ndarray, phi: np.ndarray) -> np.ndarray:
+        """Aux signals the model expects for (x, phi), rows matched, in original units."""
+        xs = self.scale_x(np.atleast_2d(x))
+        phis = self.scale_phi(np.atleast_2d(phi))
+        if xs.shape[0] == 1 and phis.shape[0] > 1:
+            xs = xs.expand(phis.shape[0], -1)
+        scaled = self.predict_aux_scaled(xs, phis).double().numpy()
+        return scaled * self.z_span.numpy() + self.z_low.numpy()
+
+    def describe(self) -> dict[str, Any]:
+        """Dimensions and config, for checkpoints and logs."""
+        return {
+            "x_dim": self.x_dim,
+            "phi_dim": self.phi_dim,
+            "z_dim": self.z_dim,
+            **asdict(self.config),
+        }
