@@ -1,6 +1,6 @@
 # lshape (paper Fig. 3): PlaceBlock then PlaceBar into an L-shaped container, each by choosing
 # the object's (u, v) position in the container's bounding box. The block fits either arm; the
-# bar (wider than nothing but longer than the arm thickness) fits only the long arm, and only
+# bar (narrower than an arm, but longer than the arm thickness) fits only the long arm, and only
 # if the block leaves a long enough free stretch there.
 _target_: tamp_ll.domains.planar.lshape.LShapeDomain
 container_width: [5.0, 6.0]    # bounding box along x = short arm length

@@ -9,7 +9,8 @@ from typing import Any
 from omegaconf import DictConfig
 
 from tamp_ll.core.io import write_json_atomic
-from tamp_ll.experiments.common import build_domain, seed_everything
+from tamp_ll.core.settings import settings_from
+from tamp_ll.experiments.common import ConfigError, build_domain, seed_everything
 from tamp_ll.learning.aux_norm import (
     AuxNormSettings,
     domain_set_key,
@@ -20,9 +21,13 @@ from tamp_ll.learning.aux_norm import (
 log = logging.getLogger(__name__)
 
 
-def settings_from(cfg: DictConfig) -> AuxNormSettings:
+def aux_norm_settings(cfg: DictConfig) -> AuxNormSettings:
     """`cfg.aux_norm` without the cache location."""
-    return AuxNormSettings(**{k: v for k, v in cfg.aux_norm.items() if k != "cache_dir"})
+    values = {k: v for k, v in cfg.aux_norm.items() if k != "cache_dir"}
+    try:
+        return settings_from(AuxNormSettings, values, "aux_norm")
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(str(exc)) from exc
 
 
 def run(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
@@ -30,7 +35,9 @@ def run(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     domain = build_domain(cfg)
     seed = int(cfg.seed)
     seed_everything(seed, cfg.torch_threads)
-    norms, path, cached = load_or_estimate(domain, seed, cfg.aux_norm.cache_dir, settings_from(cfg))
+    norms, path, cached = load_or_estimate(
+        domain, seed, cfg.aux_norm.cache_dir, aux_norm_settings(cfg)
+    )
     summary = {
         "experiment": "aux_norm",
         "domain_set": domain_set_key(domain),

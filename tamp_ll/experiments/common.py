@@ -15,6 +15,7 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from tamp_ll.core.interfaces import Domain, Sampler
+from tamp_ll.core.settings import settings_from
 from tamp_ll.core.structs import Task
 from tamp_ll.planning.sesame import PlannerConfig, PlannerConfigError, PlanResult, SeSamEPlanner
 
@@ -56,7 +57,9 @@ def build_trainer_settings(cfg: DictConfig):  # noqa: ANN201 - TrainerSettings (
     from tamp_ll.learning.fitting import TrainerSettings
 
     try:
-        return TrainerSettings(**OmegaConf.to_container(cfg.trainer, resolve=True))
+        return settings_from(
+            TrainerSettings, OmegaConf.to_container(cfg.trainer, resolve=True), "trainer"
+        )
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"bad trainer config: {exc}") from exc
 
@@ -65,13 +68,9 @@ def build_planner_config(cfg: DictConfig) -> PlannerConfig:
     """Validated planner settings from `cfg.planner`."""
     values = OmegaConf.to_container(cfg.planner, resolve=True)
     assert isinstance(values, dict)
-    known = set(PlannerConfig.__dataclass_fields__)
-    unknown = sorted(set(values) - known)
-    if unknown:
-        raise ConfigError(f"unknown planner setting(s): {', '.join(unknown)}")
     try:
-        return PlannerConfig(**values)  # type: ignore[arg-type]
-    except PlannerConfigError as exc:
+        return settings_from(PlannerConfig, values, "planner")
+    except (PlannerConfigError, ValueError, TypeError) as exc:
         raise ConfigError(str(exc)) from exc
 
 

@@ -16,7 +16,7 @@ from tqdm import tqdm
 
 from tamp_ll.core.interfaces import Domain
 from tamp_ll.core.io import write_json_atomic
-from tamp_ll.experiments.aux_norm import settings_from
+from tamp_ll.experiments.aux_norm import aux_norm_settings
 from tamp_ll.experiments.common import (
     ConfigError,
     MetricsWriter,
@@ -196,7 +196,7 @@ def _train_bank(
         )
     collect_s = time.perf_counter() - t0
     norms, norm_path, cached = load_or_estimate(
-        domain, seed, cfg.aux_norm.cache_dir, settings_from(cfg)
+        domain, seed, cfg.aux_norm.cache_dir, aux_norm_settings(cfg)
     )
     kinds = [SPECIALIZED, GENERIC] + ([NSRT] if NSRT in samplers else [])
     bank = SamplerBank(

@@ -29,6 +29,7 @@ from tamp_ll.experiments.common import (
     problem_rngs,
     seed_everything,
 )
+from tamp_ll.learning.fitting import seeded_init
 from tamp_ll.samplers.diffusion import DiffusionSampler
 from tamp_ll.samplers.scaling import box_to_unit
 
@@ -99,7 +100,10 @@ def run(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
             raise ConfigError(
                 f"only {int(mask.sum())} {label} samples: raise visualize.num_collect_problems"
             )
-        model = DiffusionSampler(
+        model_seed = seed + LABELS.index(label)
+        model = seeded_init(
+            model_seed,
+            DiffusionSampler,
             data["x"].shape[1],
             controller.dim,
             data["z"].shape[1],
@@ -112,7 +116,7 @@ def run(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
             data["phi"][mask],
             data["z"][mask],
             int(cfg.model.epochs),
-            seed + LABELS.index(label),
+            model_seed,
             trainer,
         )
         models[label] = model

@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import logging
 import warnings
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
+from typing import Any, TypeVar
 
 import torch
+
+ModuleT = TypeVar("ModuleT", bound=torch.nn.Module)
 
 
 @dataclass(frozen=True)
@@ -48,6 +51,13 @@ class PreBatchedLoader:
         for start in range(0, self.num_rows, self.batch_size):
             index = order[start : start + self.batch_size]
             yield tuple(t[index] for t in self.tensors)
+
+
+def seeded_init(seed: int, build: Callable[..., ModuleT], *args: Any, **kwargs: Any) -> ModuleT:
+    """`build(*args, **kwargs)` with weight initialization drawn from `seed`, not call order."""
+    with torch.random.fork_rng():
+        torch.manual_seed(seed)
+        return build(*args, **kwargs)
 
 
 def _quiet_lightning() -> None:

@@ -19,7 +19,7 @@ from tamp_ll.core.interfaces import Domain, Sampler
 from tamp_ll.core.io import atomic_path
 from tamp_ll.core.structs import Controller, GroundOperator, State
 from tamp_ll.learning.dataset import TransitionDataset
-from tamp_ll.learning.fitting import TrainerSettings
+from tamp_ll.learning.fitting import TrainerSettings, seeded_init
 from tamp_ll.samplers.diffusion import DiffusionConfig, DiffusionSampler
 from tamp_ll.samplers.nsrt import NSRTConfig, NSRTSampler
 
@@ -97,9 +97,11 @@ class SamplerBank:
         return DiffusionConfig.from_dict(self.model_config)
 
     def _new_diffusion(
-        self, data: Mapping[str, np.ndarray], controller: Controller
+        self, data: Mapping[str, np.ndarray], controller: Controller, seed: int
     ) -> DiffusionSampler:
-        return DiffusionSampler(
+        return seeded_init(
+            seed,
+            DiffusionSampler,
             x_dim=data["x"].shape[1],
             phi_dim=controller.dim,
             z_dim=data["z"].shape[1],
@@ -138,16 +140,10 @@ class SamplerBank:
                     continue
                 table = self.specialized if kind == SPECIALIZED else self.generic
                 model = table.get(key)
+                seed = _key_seed(self.seed, f"{kind}:{key}")
                 if fresh or model is None:
-                    model = self._new_diffusion(data, controller)
-                model.fit_data(
-                    data["x"],
-                    data["phi"],
-                    data["z"],
-                    epochs,
-                    _key_seed(self.seed, f"{kind}:{key}"),
-                    self.trainer,
-                )
+                    model = self._new_diffusion(data, controller, seed)
+                model.fit_data(data["x"], data["phi"], data["z"], epochs, seed, self.trainer)
                 table[key] = model
                 fitted[f"{kind}:{key}"] = self.data_counts[f"{kind}:{key}"] = len(data["x"])
             if NSRT in kinds:
@@ -155,7 +151,10 @@ class SamplerBank:
                     positives, negatives = dataset.select(key), dataset.select(key, "failed")
                     if len(positives["x"]) < min_records:
                         continue
-                    model = NSRTSampler(
+                    seed = _key_seed(self.seed, f"nsrt:{key}")
+                    model = seeded_init(
+                        seed,
+                        NSRTSampler,
                         positives["x"].shape[1],
                         controller.dim,
                         list(controller.low),
@@ -167,7 +166,7 @@ class SamplerBank:
                         positives["phi"],
                         negatives["x"],
                         negatives["phi"],
-                        _key_seed(self.seed, f"nsrt:{key}"),
+                        seed,
                         self.trainer,
                     )
                     self.nsrt[key] = model

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass
 from typing import Any
 
 import lightning as L
@@ -11,6 +11,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from tamp_ll.core.settings import settings_from
 from tamp_ll.learning.fitting import TrainerSettings, fit_module
 from tamp_ll.samplers.scaling import as_tensor, box_to_unit, fit_range, unit_to_box
 
@@ -37,12 +38,8 @@ class DiffusionConfig:
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> DiffusionConfig:
-        """Build from a config mapping, naming any unknown key."""
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(set(values) - known)
-        if unknown:
-            raise ValueError(f"unknown model setting(s): {', '.join(unknown)}")
-        config = cls(**values)
+        """Build from a config mapping, naming any unknown or impossible value."""
+        config = settings_from(cls, values, "model")
         for name in ("hidden_dim", "num_hidden_layers", "num_diffusion_steps", "batch_size"):
             if getattr(config, name) <= 0:
                 raise ValueError(f"model.{name} must be positive, got {getattr(config, name)}")

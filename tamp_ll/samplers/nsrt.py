@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass
 from typing import Any
 
 import lightning as L
@@ -10,6 +10,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from tamp_ll.core.settings import settings_from
 from tamp_ll.learning.fitting import TrainerSettings, fit_module
 from tamp_ll.samplers.scaling import as_tensor, box_to_unit, fit_range, unit_to_box
 
@@ -30,12 +31,8 @@ class NSRTConfig:
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> NSRTConfig:
-        """Build from a config mapping, naming any unknown key."""
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(set(values) - known)
-        if unknown:
-            raise ValueError(f"unknown nsrt setting(s): {', '.join(unknown)}")
-        config = cls(**values)
+        """Build from a config mapping, naming any unknown or impossible value."""
+        config = settings_from(cls, values, "nsrt")
         if config.max_rejection_tries <= 0:
             raise ValueError("nsrt max_rejection_tries must be positive")
         return config

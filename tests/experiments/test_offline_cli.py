@@ -54,10 +54,6 @@ def test_offline_writes_bank_dataset_metrics_and_table(offline_run):
     )
     assert (offline_run / "results.md").read_text().startswith("| sampler |")
     assert (offline_run / "samplers.png").read_bytes()[:4] == b"\x89PNG"
-    # Uniform evaluation problems are the same ones for every sampler: same seeds, same tasks.
-    uniform = read_metrics_file(offline_run / "metrics_uniform.jsonl")
-    again = read_metrics_file(offline_run / "metrics_uniform.jsonl")
-    assert uniform == again
 
 
 def read_metrics_file(path: Path) -> list[dict]:
@@ -78,6 +74,17 @@ def test_solve_with_trained_bank_records_mixture_sources(offline_run, tmp_path):
         f"hydra.run.dir={tmp_path}",
     )
     records = read_metrics(tmp_path)
+    again = tmp_path / "again"
+    run_cli(
+        "experiment=solve",
+        "sampler=mixture",
+        f"sampler.checkpoint={offline_run / 'bank.pt'}",
+        "num_problems=2",
+        "planner.max_samples_total=1500",
+        f"hydra.run.dir={again}",
+    )
+    strip = [{k: v for k, v in r.items() if k != "timings"} for r in records]
+    assert strip == [{k: v for k, v in r.items() if k != "timings"} for r in read_metrics(again)]
     sources = set().union(*(r["source_counts"] for r in records))
     assert sources & {"specialized", "generic"}
     assert sum(sum(r["source_counts"].values()) for r in records) == sum(

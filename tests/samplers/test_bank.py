@@ -194,3 +194,14 @@ def test_learned_modes_need_a_checkpoint_and_mixture_needs_norms(toy_bank):
     no_norm.specialized, no_norm.boxes = dict(bank.specialized), dict(bank.boxes)
     with pytest.raises(CheckpointError, match="no aux normalization for Fill"):
         BankSampler(domain, "mixture", bank=no_norm)
+
+
+def test_fitting_is_seeded():
+    domain, dataset = toy_dataset(3)
+    states = []
+    for _ in range(2):
+        bank = SamplerBank(SMALL, aux_norm={"Fill": [0.4]}, seed=11)
+        bank.fit(dataset, {"Fill": FILL}, epochs=5)
+        states.append(bank.specialized["Fill[slot]"].state_dict())
+    for name, tensor in states[0].items():
+        torch.testing.assert_close(tensor, states[1][name], rtol=0, atol=0)

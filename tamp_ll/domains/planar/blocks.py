@@ -4,30 +4,19 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import numpy as np
-
-from tamp_ll.core.structs import Object, Task, Type
-from tamp_ll.domains.planar.world import (
-    CONTAINER,
-    MOVABLE,
-    RECT_FEATURES,
-    PlanarDomain,
-    as_count_range,
-    as_range,
-    corners_of,
-    sample_count,
-)
+from tamp_ll.core.structs import Type
+from tamp_ll.domains.planar.world import CONTAINER, MOVABLE, RECT_FEATURES, ContainerDomain
 
 BLOCK = Type("block", RECT_FEATURES, MOVABLE)
 BIN = Type("bin", RECT_FEATURES, CONTAINER)
 
 
-class BlocksDomain(PlanarDomain):
+class BlocksDomain(ContainerDomain):
     """9-10 small blocks into one square bin: long skeletons, easy steps."""
 
     name = "blocks"
-    object_types = (BLOCK,)
-    container_types = (BIN,)
+    object_type = BLOCK
+    container_type = BIN
 
     def __init__(
         self,
@@ -39,24 +28,15 @@ class BlocksDomain(PlanarDomain):
         num_obstacles: int = 0,
         obstacle_size: Sequence[float] = (0.5, 1.5),
     ) -> None:
-        super().__init__(num_obstacles, obstacle_size)
-        self.num_objects = as_count_range(num_objects)
-        self.object_size = as_range(object_size)
-        self.container_size = as_range(container_size)
-        self.object_gap = float(object_gap)
-        self.container_wall_gap = float(container_wall_gap)
-
-    def generate(self, rng: np.random.Generator) -> Task | None:
-        """Square bin anywhere in the room, blocks scattered on the free floor."""
-        bin_ = Object("bin", BIN)
-        side = self.container_size.sample(rng)
-        bin_vec = self.place_rect(rng, side, side, [], wall_gap=self.container_wall_gap)
-        if bin_vec is None:
-            return None
-        count = sample_count(rng, self.num_objects)
-        blocks = self.scatter_movables(
-            rng, BLOCK, count, self.object_size, None, [corners_of(bin_vec)], self.object_gap
+        """Blocks and bin are squares: `object_size` and `container_size` are their sides."""
+        super().__init__(
+            num_objects,
+            object_size,
+            None,
+            container_size,
+            None,
+            object_gap,
+            container_wall_gap,
+            num_obstacles,
+            obstacle_size,
         )
-        if blocks is None:
-            return None
-        return self.finish_task(rng, blocks, {bin_: bin_vec}, bin_)

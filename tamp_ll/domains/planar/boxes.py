@@ -6,19 +6,15 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from tamp_ll.core.structs import Object, State, Task, Type
+from tamp_ll.core.structs import Object, State, Type
 from tamp_ll.domains.planar import geometry as geo
 from tamp_ll.domains.planar.world import (
     CONTAINER,
     MOVABLE,
     RECT_FEATURES,
     YAW,
-    PlanarDomain,
-    as_count_range,
-    as_range,
-    corners_of,
+    ContainerDomain,
     rect_pose,
-    sample_count,
 )
 
 BOX = Type("box", RECT_FEATURES, MOVABLE)
@@ -34,12 +30,12 @@ def pocket_centers(l: float, pocket_length: float) -> tuple[np.ndarray, np.ndarr
     return np.array([0.0, -offset]), np.array([0.0, offset])
 
 
-class BoxesDomain(PlanarDomain):
+class BoxesDomain(ContainerDomain):
     """4-5 boxes onto a tray; a box counts as In the tray only with its centre in a pocket."""
 
     name = "boxes"
-    object_types = (BOX,)
-    container_types = (TRAY,)
+    object_type = BOX
+    container_type = TRAY
 
     def __init__(
         self,
@@ -54,15 +50,18 @@ class BoxesDomain(PlanarDomain):
         num_obstacles: int = 0,
         obstacle_size: Sequence[float] = (0.5, 1.5),
     ) -> None:
-        super().__init__(num_obstacles, obstacle_size)
-        self.num_objects = as_count_range(num_objects)
-        self.object_width = as_range(object_width)
-        self.object_length = as_range(object_length)
-        self.container_width = as_range(container_width)
-        self.container_length = as_range(container_length)
+        super().__init__(
+            num_objects,
+            object_width,
+            object_length,
+            container_width,
+            container_length,
+            object_gap,
+            container_wall_gap,
+            num_obstacles,
+            obstacle_size,
+        )
         self.pocket_length = float(pocket_length)
-        self.object_gap = float(object_gap)
-        self.container_wall_gap = float(container_wall_gap)
 
     def pockets(self, tray_vec: np.ndarray) -> list[tuple[np.ndarray, float, float]]:
         """(centre in the tray's frame, width, length) of each pocket."""
@@ -90,32 +89,6 @@ class BoxesDomain(PlanarDomain):
             for c, w, l in self.pockets(state[obj])
         ]
         return min(candidates, key=lambda p: float(np.linalg.norm(target_local - p)))
-
-    def generate(self, rng: np.random.Generator) -> Task | None:
-        """Tray anywhere in the room, boxes scattered on the free floor."""
-        tray = Object("tray", TRAY)
-        tray_vec = self.place_rect(
-            rng,
-            self.container_width.sample(rng),
-            self.container_length.sample(rng),
-            [],
-            wall_gap=self.container_wall_gap,
-        )
-        if tray_vec is None:
-            return None
-        count = sample_count(rng, self.num_objects)
-        boxes = self.scatter_movables(
-            rng,
-            BOX,
-            count,
-            self.object_width,
-            self.object_length,
-            [corners_of(tray_vec)],
-            self.object_gap,
-        )
-        if boxes is None:
-            return None
-        return self.finish_task(rng, boxes, {tray: tray_vec}, tray)
 
     def draw_extras(self, ax, state: State) -> None:  # noqa: ANN001 - matplotlib axes
         """The two pockets of each tray, shaded."""

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from tamp_ll.core.structs import Object, State, Task, Type
+from tamp_ll.core.structs import Object, State, Type
 from tamp_ll.domains.planar import geometry as geo
 from tamp_ll.domains.planar.world import (
     CONTAINER,
@@ -15,13 +15,9 @@ from tamp_ll.domains.planar.world import (
     RECT_FEATURES,
     ROBOT,
     YAW,
+    ContainerDomain,
     L,
-    PlanarDomain,
     W,
-    as_count_range,
-    as_range,
-    corners_of,
-    sample_count,
 )
 
 CUP = Type("cup", RECT_FEATURES, MOVABLE)
@@ -51,12 +47,12 @@ def crosses_handle(base_local: np.ndarray, tip_local: np.ndarray, w: float, l: f
     return abs(y_cross) <= l / 2
 
 
-class CupsDomain(PlanarDomain):
+class CupsDomain(ContainerDomain):
     """4-5 square cups into a cupboard flush with a wall; cups are held by their handle."""
 
     name = "cups"
-    object_types = (CUP,)
-    container_types = (CUPBOARD,)
+    object_type = CUP
+    container_type = CUPBOARD
 
     def __init__(
         self,
@@ -71,15 +67,20 @@ class CupsDomain(PlanarDomain):
         num_obstacles: int = 0,
         obstacle_size: Sequence[float] = (0.5, 1.5),
     ) -> None:
-        super().__init__(num_obstacles, obstacle_size)
-        self.num_objects = as_count_range(num_objects)
-        self.object_size = as_range(object_size)
-        self.container_width = as_range(container_width)
-        self.container_length = as_range(container_length)
+        """Cups are squares of side `object_size`."""
+        super().__init__(
+            num_objects,
+            object_size,
+            None,
+            container_width,
+            container_length,
+            object_gap,
+            num_obstacles=num_obstacles,
+            obstacle_size=obstacle_size,
+        )
         self.handle_band = float(handle_band)
         self.max_hold_angle = float(max_hold_angle)
         self.handle_clearance = float(handle_clearance)
-        self.object_gap = float(object_gap)
 
     def pick_allowed(self, state: State, obj: Object, tip_local: np.ndarray, theta: float) -> bool:
         """Across the handle edge, tip within the handle band, small holding angle."""
@@ -113,20 +114,9 @@ class CupsDomain(PlanarDomain):
         a, b = handle_edge(float(state[obj][W]), float(state[obj][L]))
         return geo.nearest_point_on_segment(np.asarray(target_local, dtype=float), a, b)
 
-    def generate(self, rng: np.random.Generator) -> Task | None:
-        """Cupboard flush with a random wall, cups scattered with random headings."""
-        cupboard = Object("cupboard", CUPBOARD)
-        cupboard_vec = self.against_wall(
-            rng, self.container_width.sample(rng), self.container_length.sample(rng)
-        )
-        count = sample_count(rng, self.num_objects)
-        occupied = [corners_of(cupboard_vec)]
-        cups = self.scatter_movables(
-            rng, CUP, count, self.object_size, None, occupied, self.object_gap
-        )
-        if cups is None:
-            return None
-        return self.finish_task(rng, cups, {cupboard: cupboard_vec}, cupboard, occupied)
+    def place_container(self, rng: np.random.Generator) -> np.ndarray | None:
+        """The cupboard is flush with a random wall."""
+        return self.against_wall(rng, *self.sample_container_size(rng))
 
     def draw_extras(self, ax, state: State) -> None:  # noqa: ANN001 - matplotlib axes
         """A thick line on each cup's handle edge."""

@@ -632,3 +632,69 @@ class PlanarDomain(Domain):
 
     def draw_extras(self, ax, state: State) -> None:  # noqa: ANN001 - matplotlib axes
         """Domain-specific marks (handles, pockets); nothing by default."""
+
+
+class ContainerDomain(PlanarDomain):
+    """Objects scattered on the floor, one container, goal: every object In the container.
+
+    Subclasses give `object_type` / `container_type` and their default sizes; where their
+    rules differ they override the hooks above (and `place_container`).
+    """
+
+    object_type: Type
+    container_type: Type
+
+    def __init__(
+        self,
+        num_objects: Sequence[int],
+        object_width: Sequence[float],
+        object_length: Sequence[float] | None,
+        container_width: Sequence[float],
+        container_length: Sequence[float] | None,
+        object_gap: float = 0.5,
+        container_wall_gap: float = 0.0,
+        num_obstacles: int = 0,
+        obstacle_size: Sequence[float] = (0.5, 1.5),
+    ) -> None:
+        """A `None` length makes squares (the width is then the side)."""
+        super().__init__(num_obstacles, obstacle_size)
+        self.object_types = (self.object_type,)
+        self.container_types = (self.container_type,)
+        self.num_objects = as_count_range(num_objects)
+        self.object_width = as_range(object_width)
+        self.object_length = None if object_length is None else as_range(object_length)
+        self.container_width = as_range(container_width)
+        self.container_length = None if container_length is None else as_range(container_length)
+        self.object_gap = float(object_gap)
+        self.container_wall_gap = float(container_wall_gap)
+
+    def sample_container_size(self, rng: np.random.Generator) -> tuple[float, float]:
+        """(w, l) of a new container."""
+        w = self.container_width.sample(rng)
+        return w, (w if self.container_length is None else self.container_length.sample(rng))
+
+    def place_container(self, rng: np.random.Generator) -> np.ndarray | None:
+        """The container's pose: anywhere, at least `container_wall_gap` from the walls."""
+        w, l = self.sample_container_size(rng)
+        return self.place_rect(rng, w, l, [], wall_gap=self.container_wall_gap)
+
+    def generate(self, rng: np.random.Generator) -> Task | None:
+        """Container first, then the objects on the free floor, then clutter and the robot."""
+        container_vec = self.place_container(rng)
+        if container_vec is None:
+            return None
+        count = sample_count(rng, self.num_objects)
+        occupied = [corners_of(container_vec)]
+        movables = self.scatter_movables(
+            rng,
+            self.object_type,
+            count,
+            self.object_width,
+            self.object_length,
+            occupied,
+            self.object_gap,
+        )
+        if movables is None:
+            return None
+        container = Object(self.container_type.name, self.container_type)
+        return self.finish_task(rng, movables, {container: container_vec}, container, occupied)
