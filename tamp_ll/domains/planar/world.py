@@ -36,6 +36,7 @@ from tamp_ll.domains.planar import geometry as geo
 ROBOT_FEATURES = ("x", "y", "yaw", "hand_empty", "extension")
 RECT_FEATURES = ("x", "y", "w", "l", "yaw", "held")
 X, Y, W, L, YAW, HELD = range(6)
+PAYLOAD_DIM = 5  # see PlanarDomain.payload_features
 HAND_EMPTY_IDX, EXTENSION_IDX = 3, 4
 
 ROBOT_TYPE = Type("robot", ROBOT_FEATURES)
@@ -438,9 +439,26 @@ class PlanarDomain(Domain):
         return frozenset(atoms)
 
     # ----- learning interface ---------------------------------------------------------
+    def payload_features(self, state: State) -> np.ndarray:
+        """The carried object's [x, y, yaw] in the robot frame and its [w, l]; zeros if none.
+
+        Where the robot can usefully stand, and how far it must extend, depends on what it
+        carries and how; the operator's own objects do not say (NavigateTo(shelf) sees only
+        the shelf).
+        """
+        held = self.held_object(state)
+        if held is None:
+            return np.zeros(PAYLOAD_DIM)
+        robot, vec = state[ROBOT], state[held]
+        local = geo.to_frame(vec[:2], robot[:2], float(robot[2]))
+        relative_yaw = geo.wrap_angle(float(vec[YAW] - robot[2]))
+        return np.array([local[0], local[1], relative_yaw, vec[W], vec[L]])
+
     def features(self, state: State, objects: Sequence[Object]) -> np.ndarray:
-        """Robot features followed by each operator object's rectangle features."""
-        return np.concatenate([state[ROBOT]] + [state[o] for o in objects])
+        """Robot features, the payload, then each operator object's rectangle features."""
+        return np.concatenate(
+            [state[ROBOT], self.payload_features(state)] + [state[o] for o in objects]
+        )
 
     def aux_signals(
         self, state: State, ground_op: GroundOperator, params: np.ndarray

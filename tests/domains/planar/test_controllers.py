@@ -191,3 +191,16 @@ def test_aux_signal_dimensions_and_values(domain):
     np.testing.assert_allclose(pick, [8.0, 10.0, 0.0, 0.0], atol=1e-12)
     place = domain.aux_signals(holding_state(), PLACE.ground([BOOK0, SHELF0]), np.array([1.0]))
     np.testing.assert_allclose(place, [14.0, 10.0, -1.0, 0.0], atol=1e-12)
+
+
+def test_features_are_robot_payload_then_operator_objects(domain):
+    empty = domain.features(floor_state(), [BOOK0])
+    np.testing.assert_allclose(empty[:5], floor_state()[ROBOT])
+    np.testing.assert_allclose(empty[5:10], 0.0)  # nothing carried
+    np.testing.assert_allclose(empty[10:], floor_state()[BOOK0])
+    turned = holding_state().with_updates({ROBOT: robot(10.0, 10.0, math.pi / 2, 0.0, 0.5)})
+    turned = turned.with_updates({BOOK0: np.array([10.0, 13.0, 1.0, 1.0, math.pi / 2 + 0.3, 1.0])})
+    carrying = domain.features(turned, [SHELF0])
+    assert carrying.shape == (16,)
+    # The book is 3 ahead of the robot, turned 0.3 from its heading, size 1 x 1.
+    np.testing.assert_allclose(carrying[5:10], [3.0, 0.0, 0.3, 1.0, 1.0], atol=1e-12)
