@@ -8,7 +8,7 @@ beta_max: 0.9999
 learning_rate: 1.0e-3       # Adam, PyTorch defaults otherwise
 batch_size: 512             # one batch when there are fewer records
 epochs: 1000                # a fit from scratch
-replay_epochs: 100          # a replay update (lifelong)
+replay_epochs: 100          # a replay update (for the lifelong stream, not built yet)
 aux_loss_weight: 1.0        # loss = noise MSE + aux_loss_weight * aux MSE
 time_embedding_dim: null    # null: the feature dimension (at least 8)
 candidate_batch_size: 25    # one reverse pass draws this many candidates per (model, x)

@@ -116,13 +116,9 @@ class SamplerBank:
         controllers: Mapping[str, Controller],
         kinds: Sequence[str] = (SPECIALIZED, GENERIC),
         epochs: int | None = None,
-        fresh: bool = True,
         min_records: int = 1,
     ) -> dict[str, int]:
-        """Fit the requested kinds of models on the dataset's successes; returns records per model.
-
-        `fresh` builds new models (retraining); otherwise existing ones keep training.
-        """
+        """Fit new models of the requested kinds on the dataset; returns records per model."""
         epochs = self.config.epochs if epochs is None else epochs
         fitted: dict[str, int] = {}
         for controller_name in dataset.controllers:
@@ -139,10 +135,8 @@ class SamplerBank:
                 if len(data["x"]) < min_records:
                     continue
                 table = self.specialized if kind == SPECIALIZED else self.generic
-                model = table.get(key)
                 seed = _key_seed(self.seed, f"{kind}:{key}")
-                if fresh or model is None:
-                    model = self._new_diffusion(data, controller, seed)
+                model = self._new_diffusion(data, controller, seed)
                 model.fit_data(data["x"], data["phi"], data["z"], epochs, seed, self.trainer)
                 table[key] = model
                 fitted[f"{kind}:{key}"] = self.data_counts[f"{kind}:{key}"] = len(data["x"])

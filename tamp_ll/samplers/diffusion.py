@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import Any
 
 import lightning as L
@@ -115,7 +115,6 @@ class DiffusionSampler(L.LightningModule):
         self.register_buffer("z_low", torch.zeros(z_dim, dtype=torch.float64))
         self.register_buffer("z_span", torch.ones(z_dim, dtype=torch.float64))
         self.register_buffer("is_fitted", torch.zeros((), dtype=torch.bool))
-        self.num_fitted_records = 0
 
     # ----- network --------------------------------------------------------------------
     def _features(self, x: torch.Tensor, phi: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
@@ -179,7 +178,6 @@ class DiffusionSampler(L.LightningModule):
         if epochs > 0:
             fit_module(self, tensors, epochs, self.config.batch_size, seed, trainer)
         self.is_fitted.fill_(True)
-        self.num_fitted_records = int(len(x))
         self.eval()
 
     # ----- sampling -------------------------------------------------------------------
@@ -233,12 +231,3 @@ class DiffusionSampler(L.LightningModule):
             xs = xs.expand(phis.shape[0], -1)
         scaled = self.predict_aux_scaled(xs, phis).double().numpy()
         return scaled * self.z_span.numpy() + self.z_low.numpy()
-
-    def describe(self) -> dict[str, Any]:
-        """Dimensions and config, for checkpoints and logs."""
-        return {
-            "x_dim": self.x_dim,
-            "phi_dim": self.phi_dim,
-            "z_dim": self.z_dim,
-            **asdict(self.config),
-        }

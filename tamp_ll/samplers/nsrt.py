@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import Any
 
 import lightning as L
@@ -211,7 +211,3 @@ class NSRTSampler(nn.Module):
             chosen, drawn = np.clip(mean, -1.0, 1.0), tries
         params = unit_to_box(chosen, self.param_low.numpy(), self.param_high.numpy())
         return np.clip(params, self.param_low.numpy(), self.param_high.numpy()), drawn
-
-    def describe(self) -> dict[str, Any]:
-        """Config, for checkpoints."""
-        return asdict(self.config)
