@@ -36,7 +36,7 @@ def unknown_group_choice(argv: list[str], conf_dir: Path = CONF_DIR) -> str | No
     return None
 
 
-@hydra.main(version_base="1.3", config_path="../conf", config_name="config")
+@hydra.main(version_base="1.3", config_path="conf", config_name="config")
 def _hydra_main(cfg: DictConfig) -> float | None:
     run_dir = Path(HydraConfig.get().runtime.output_dir)
     try:

@@ -1,4 +1,4 @@
-"""The Domain and Sampler interfaces (DESIGN.md §3)."""
+"""The Domain and Sampler interfaces (docs/architecture.md, "Interfaces")."""
 
 from __future__ import annotations
 
@@ -30,6 +30,10 @@ class Domain(ABC):
     """A TAMP domain: symbolic model, simulator, features, aux signals and rendering."""
 
     name: str
+    # Prefix of the sampler-model keys of this domain's operators (`household/Grasp`), so that
+    # controllers of unrelated domain families never share a learned model. Empty for the
+    # planar pick-and-place suite, whose members share their controllers on purpose.
+    sampler_namespace: str = ""
 
     @property
     @abstractmethod
@@ -70,6 +74,18 @@ class Domain(ABC):
     def features(self, state: State, objects: Sequence[Object]) -> np.ndarray:
         """The sampler's conditioning vector for an operator applied to `objects`."""
 
+    def feature_names(self, ground_op: GroundOperator) -> tuple[str, ...]:
+        """Names of the entries of `features` for this operator (the controller's schema).
+
+        Learned models record it and refuse data or domains whose schema differs. The
+        default names each object's features by argument position.
+        """
+        return tuple(
+            f"arg{i}.{name}"
+            for i, obj in enumerate(ground_op.objects)
+            for name in obj.type.feature_names
+        )
+
     @abstractmethod
     def aux_signals(
         self, state: State, ground_op: GroundOperator, params: np.ndarray
@@ -79,8 +95,13 @@ class Domain(ABC):
     def render(
         self, state: State, path: str | Path, plan: Sequence[PlanStep] | None = None
     ) -> None:
-        """Write a PNG of the state (and of a plan, when given)."""
+        """Write a PNG of the state (and of a plan, when given); optional."""
         raise NotImplementedError(f"domain {self.name} has no renderer")
+
+    @property
+    def can_render(self) -> bool:
+        """True when the domain overrides `render` (experiments skip pictures otherwise)."""
+        return type(self).render is not Domain.render
 
 
 class Sampler(ABC):
@@ -91,6 +112,18 @@ class Sampler(ABC):
         self, state: State, ground_op: GroundOperator, rng: np.random.Generator
     ) -> tuple[np.ndarray, str]:
         """Return (params, source), source naming the component that produced them."""
+
+    def sample_with_cost(
+        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+    ) -> tuple[np.ndarray, str, int]:
+        """(params, source, samples spent): what the planner calls.
+
+        A sampler that rejects proposals internally (the hand-crafted household samplers)
+        reports every internal try as spent; the total budget B counts them all, while the
+        per-step limit M counts calls.
+        """
+        params, source = self.sample(state, ground_op, rng)
+        return params, source, 1
 
     def reset(self) -> None:  # noqa: B027 - optional hook
         """Forget per-problem caches (called before each problem)."""

@@ -1,4 +1,4 @@
-"""SeSamE bilevel planning (Algorithm 1 of the paper; semantics in DESIGN.md §4)."""
+"""SeSamE bilevel planning (Algorithm 1 of the paper; semantics in docs/architecture.md)."""
 
 from __future__ import annotations
 
@@ -64,6 +64,7 @@ class SampleAttempt:
     params: np.ndarray
     source: str
     valid: bool
+    cost: int = 1  # samples spent: a sampler's internal rejection tries count too
 
 
 @dataclass(frozen=True)
@@ -100,12 +101,14 @@ class PlanResult:
     params: list[np.ndarray]
     states: list[State]
     num_samples: int  # budget accounting: a failed problem counts B when B is finite
-    num_samples_drawn: int  # sampler calls actually made
+    num_samples_drawn: int  # samples actually spent (sampler calls plus internal tries)
     num_skeletons: int
     timings: Timings
     attempts: list[SampleAttempt] = field(repr=False)
     plan_attempts: list[int] = field(repr=False)  # indices into attempts of the final plan
     failure_reason: str | None = None
+    # Unsolved problems: attempt indices of the longest valid prefix any refinement reached.
+    partial_plan_attempts: list[int] = field(default_factory=list, repr=False)
 
     @property
     def plan_length(self) -> int:
@@ -114,8 +117,11 @@ class PlanResult:
 
     @property
     def source_counts(self) -> dict[str, int]:
-        """How many sampler calls each component produced."""
-        return dict(sorted(Counter(a.source for a in self.attempts).items()))
+        """How many samples each component produced (they sum to `num_samples_drawn`)."""
+        counts: Counter[str] = Counter()
+        for attempt in self.attempts:
+            counts[attempt.source] += attempt.cost
+        return dict(sorted(counts.items()))
 
     @property
     def plan_steps(self) -> list[tuple[GroundOperator, np.ndarray, State]]:
@@ -126,7 +132,12 @@ class PlanResult:
 
 
 @dataclass
-class _Clock:
+class _Search:
+    """Mutable per-problem bookkeeping shared by the refinements of one `solve` call."""
+
+    attempts: list[SampleAttempt] = field(default_factory=list)
+    spent: int = 0  # samples spent so far (the budget B counts these)
+    longest_prefix: list[int] = field(default_factory=list)  # attempt indices
     sampling: float = 0.0
     simulation: float = 0.0
     task_planning: float = 0.0
@@ -164,13 +175,12 @@ class SeSamEPlanner:
     def solve(self, task: Task, sampler: Sampler, rng: np.random.Generator) -> PlanResult:
         """Plan for one task within the sample budget."""
         start = time.perf_counter()
-        clock = _Clock()
-        attempts: list[SampleAttempt] = []
+        search = _Search()
         budget = self.config.max_samples_total
         sampler.reset()
         t0 = time.perf_counter()
         generator = self.skeletons(task)
-        clock.task_planning += time.perf_counter() - t0
+        search.task_planning += time.perf_counter() - t0
 
         skeleton: Skeleton | None = None
         outcome: tuple[list[State], list[np.ndarray], list[int]] | None = None
@@ -183,25 +193,22 @@ class SeSamEPlanner:
             has_next = (
                 index + 1 < self.config.max_skeletons and generator.get(index + 1) is not None
             )
-            clock.task_planning += time.perf_counter() - t0
+            search.task_planning += time.perf_counter() - t0
             if candidate is None:
                 break
             skeleton, tried = candidate, index + 1
             exhaustible = budget is None or has_next
-            outcome, reason = self._refine(
-                task, index, skeleton, sampler, rng, attempts, clock, exhaustible
-            )
+            outcome, reason = self._refine(task, index, skeleton, sampler, rng, search, exhaustible)
             if outcome is not None or reason == "budget":
                 break
 
-        drawn = len(attempts)
         solved = outcome is not None
         states, params, chosen = outcome if outcome is not None else ([], [], [])
-        counted = drawn if solved or budget is None else budget
+        counted = search.spent if solved or budget is None else budget
         timings = Timings(
-            task_planning_s=clock.task_planning,
-            sampling_s=clock.sampling,
-            simulation_s=clock.simulation,
+            task_planning_s=search.task_planning,
+            sampling_s=search.sampling,
+            simulation_s=search.simulation,
             total_s=time.perf_counter() - start,
         )
         return PlanResult(
@@ -210,12 +217,13 @@ class SeSamEPlanner:
             params=params,
             states=states,
             num_samples=counted,
-            num_samples_drawn=drawn,
+            num_samples_drawn=search.spent,
             num_skeletons=tried,
             timings=timings,
-            attempts=attempts,
+            attempts=search.attempts,
             plan_attempts=chosen,
             failure_reason=None if solved else reason,
+            partial_plan_attempts=[] if solved else search.longest_prefix,
         )
 
     def _refine(
@@ -225,14 +233,14 @@ class SeSamEPlanner:
         skeleton: Skeleton,
         sampler: Sampler,
         rng: np.random.Generator,
-        attempts: list[SampleAttempt],
-        clock: _Clock,
+        search: _Search,
         first_step_exhaustible: bool,
     ) -> tuple[tuple[list[State], list[np.ndarray], list[int]] | None, str]:
         """Refine one skeleton; returns (states, params, attempt indices) or None and why."""
         n = len(skeleton)
         budget = self.config.max_samples_total
         per_step = self.config.max_samples_per_step
+        attempts = search.attempts
         states: list[State] = [task.init] + [task.init] * n
         chosen_params: list[np.ndarray] = [np.empty(0)] * n
         chosen_attempts = [-1] * n
@@ -242,25 +250,30 @@ class SeSamEPlanner:
             return (([task.init], [], []), "") if solved else (None, "unreachable_goal")
         i = 0
         while i < n:
-            if budget is not None and len(attempts) >= budget:
+            if budget is not None and search.spent >= budget:
                 return None, "budget"
             op = skeleton[i]
             t0 = time.perf_counter()
-            raw, source = sampler.sample(states[i], op, rng)
+            raw, source, cost = sampler.sample_with_cost(states[i], op, rng)
             t1 = time.perf_counter()
             params = op.controller.clip(raw)
             next_state = self.domain.step(states[i], op, params)
             valid = next_state is not None and self._passes(next_state, op, task, i == n - 1)
-            clock.sampling += t1 - t0
-            clock.simulation += time.perf_counter() - t1
+            search.sampling += t1 - t0
+            search.simulation += time.perf_counter() - t1
+            search.spent += cost
             counts[i] += 1
-            attempts.append(SampleAttempt(skeleton_index, i, op, states[i], params, source, valid))
+            attempts.append(
+                SampleAttempt(skeleton_index, i, op, states[i], params, source, valid, cost)
+            )
             if valid:
                 assert next_state is not None
                 states[i + 1] = next_state
                 chosen_params[i] = params
                 chosen_attempts[i] = len(attempts) - 1
                 i += 1
+                if i > len(search.longest_prefix):
+                    search.longest_prefix = chosen_attempts[:i]
                 continue
             # Backtrack past every step that has used up its M samples.
             while counts[i] >= per_step:

@@ -1,0 +1,30 @@
+"""Sampler-model keys: which learned model serves a ground operator.
+
+A specialized key names the controller and the types of its objects (`Pick[book]`); a generic
+key names the controller alone (`Pick`) and pools every type. Both carry the domain's
+`sampler_namespace` (`household/Pick`), so unrelated domain families never share a model.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from tamp_ll.core.structs import GroundOperator
+
+if TYPE_CHECKING:
+    from tamp_ll.core.interfaces import Domain
+
+
+def namespaced(namespace: str, key: str) -> str:
+    """`namespace/key`, or `key` for the empty namespace."""
+    return f"{namespace}/{key}" if namespace else key
+
+
+def specialized_key(domain: Domain, ground_op: GroundOperator) -> str:
+    """The typed-operator key, e.g. `Place[book,shelf]`."""
+    return namespaced(domain.sampler_namespace, ground_op.key)
+
+
+def generic_key(domain: Domain, ground_op: GroundOperator) -> str:
+    """The controller key, e.g. `Place`."""
+    return namespaced(domain.sampler_namespace, ground_op.controller.name)
