@@ -14,7 +14,7 @@ from omegaconf import DictConfig
 
 from tamp_ll.experiments.common import ConfigError
 
-CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
+CONF_DIR = Path(__file__).resolve().parent / "conf"
 _GROUP_OVERRIDE = re.compile(r"^\+?(?P<group>[a-z_]+)=(?P<value>.+)$")
 
 

@@ -17,7 +17,7 @@ from tamp_ll.domains.planar.render import render_planar
 from tamp_ll.domains.planar.world import PlanarDomain
 from tamp_ll.experiments.common import problem_rngs
 
-CONF_DOMAIN_DIR = Path(__file__).resolve().parents[2] / "conf" / "domain"
+CONF_DOMAIN_DIR = Path(__file__).resolve().parents[1] / "conf" / "domain"
 GALLERY_DOMAINS = ("books", "cups", "boxes", "sticks", "blocks", "push", "lshape")
 GALLERY_DPI = 90
 

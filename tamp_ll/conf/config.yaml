@@ -1,9 +1,9 @@
 # Primary config. Pick groups on the command line, e.g.
 #   python -m tamp_ll.run experiment=solve domain=books sampler=uniform num_problems=20 seed=0
 defaults:
+  - planner: default
   - domain: books
   - sampler: uniform
-  - planner: default
   - logger: none
   - model: diffusion
   - nsrt: default

@@ -18,7 +18,7 @@ from tamp_ll.domains.planar.world import MOVABLE
 from tamp_ll.planning.sesame import PlannerConfig, SeSamEPlanner
 from tamp_ll.samplers.uniform import UniformSampler
 
-CONF_DOMAIN = Path(__file__).resolve().parents[3] / "conf" / "domain"
+CONF_DOMAIN = Path(__file__).resolve().parents[3] / "tamp_ll" / "conf" / "domain"
 PLANAR = {
     "books": BooksDomain,
     "cups": CupsDomain,

@@ -17,7 +17,7 @@ from tamp_ll.domains.planar.sticks import STICK
 from tamp_ll.domains.planar.suite import PlanarSuite
 from tamp_ll.domains.planar.world import CONTAINER, MOVABLE, OPERATORS, ROBOT, PlanarDomain
 
-CONF_DIR = Path(__file__).resolve().parents[3] / "conf"
+CONF_DIR = Path(__file__).resolve().parents[3] / "tamp_ll" / "conf"
 MEMBER_TYPES = {"books": BOOK, "cups": CUP, "boxes": BOX, "sticks": STICK, "blocks": BLOCK}
 
 
