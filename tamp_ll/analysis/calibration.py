@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 PLANAR_ORDER = ("books", "cups", "boxes", "sticks", "blocks")
-# The band the planar domains (and their suite) are calibrated into (DESIGN.md §5), uniform
+# The band the planar domains (and their suite) are calibrated into (docs/planar_suite.md), uniform
 # sampler; other domains (push, lshape) are small on purpose and get no band.
 BANDED_DOMAINS = (*PLANAR_ORDER, "suite_2d")
 SOLVE_RATE_BAND = (0.70, 0.97)

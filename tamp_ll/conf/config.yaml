@@ -1,9 +1,13 @@
 # Primary config. Pick groups on the command line, e.g.
 #   python -m tamp_ll.run experiment=solve domain=books sampler=uniform num_problems=20 seed=0
+# Typed schema and defaults: tamp_ll/experiments/settings.py (planner, model, nsrt, trainer
+# and each experiment's section are dataclasses there); `--cfg job` prints the whole config.
 defaults:
-  - planner: default
+  - run_schema
+  - planner: default   # before domain: a domain config may switch the budgets (household)
   - domain: books
   - sampler: uniform
+  - strategy: replay
   - logger: none
   - model: diffusion
   - nsrt: default
@@ -11,31 +15,15 @@ defaults:
   - _self_
   - experiment: solve
 
-seed: 0            # drives every random generator of the run
-torch_threads: 1   # torch intra-op threads (tiny networks: 1 is fastest; null = torch default)
-num_problems: 20
-render_plans: 1    # PNGs of the first N solved plans
-progress: true     # tqdm progress bar
-
-# Aux-signal normalization n_d (estimated by simulation, cached per domain set and seed).
-aux_norm:
-  num_problems: 20
-  states_per_problem: 50
-  params_per_state: 4
-  num_pairs: 20000
-  max_samples_total: 2000
-  cache_dir: ${hydra:runtime.cwd}/outputs/cache
-
-runner: ???        # set by the experiment config (dotted path of run(cfg, run_dir))
-
 hydra:
   run:
-    dir: outputs/${hydra.runtime.choices.experiment}/${hydra.runtime.choices.domain}/${now:%Y-%m-%d_%H-%M-%S}
+    # Unique per run: a timestamp, the seed and a random run id.
+    dir: outputs/${hydra.runtime.choices.experiment}/${hydra.runtime.choices.domain}/${now:%Y-%m-%d_%H-%M-%S}_seed${seed}_${run_id:}
   sweep:
-    dir: multirun/${hydra.runtime.choices.experiment}/${now:%Y-%m-%d_%H-%M-%S}
+    dir: multirun/${hydra.runtime.choices.experiment}/${now:%Y-%m-%d_%H-%M-%S}_${run_id:}
     subdir: ${hydra.job.num}_${hydra.job.override_dirname}
   job:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [seed, hydra.run.dir]
+        exclude_keys: [hydra.run.dir, hydra.sweep.dir, progress]

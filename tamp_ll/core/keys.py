@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from tamp_ll.core.structs import GroundOperator
+from tamp_ll.core.structs import Controller, GroundOperator
 
 if TYPE_CHECKING:
     from tamp_ll.core.interfaces import Domain
@@ -25,6 +25,11 @@ def specialized_key(domain: Domain, ground_op: GroundOperator) -> str:
     return namespaced(domain.sampler_namespace, ground_op.key)
 
 
+def controller_key(domain: Domain, controller: Controller) -> str:
+    """The generic key of a controller, e.g. `Place` or `household/Grasp`."""
+    return namespaced(domain.sampler_namespace, controller.name)
+
+
 def generic_key(domain: Domain, ground_op: GroundOperator) -> str:
-    """The controller key, e.g. `Place`."""
-    return namespaced(domain.sampler_namespace, ground_op.controller.name)
+    """The controller key of a ground operator."""
+    return controller_key(domain, ground_op.controller)

@@ -1,10 +1,9 @@
-"""Pieces every experiment shares: building from config, seeding, run-directory outputs."""
+"""Pieces every experiment shares: the run context, building from config, validation, outputs."""
 
 from __future__ import annotations
 
-import inspect
 import json
-import random
+import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -15,98 +14,249 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from tamp_ll.core.interfaces import Domain, Sampler
+from tamp_ll.core.seeding import MAX_SEED, problem_rngs
 from tamp_ll.core.settings import settings_from
 from tamp_ll.core.structs import Task
 from tamp_ll.planning.sesame import PlannerConfig, PlannerConfigError, PlanResult, SeSamEPlanner
+
+CONFIG_NAME = "config"
+CONFIG_MODULE = "tamp_ll.conf"
 
 
 class ConfigError(ValueError):
     """A configuration value that cannot work; reported as one line, exit code 2."""
 
 
-def _instantiate(node: DictConfig, what: str, **kwargs: Any) -> Any:
+class RunInterrupted(KeyboardInterrupt):
+    """Ctrl-C or SIGTERM; the message says how far the run got and where its results are."""
+
+
+@dataclass(frozen=True)
+class RunContext:
+    """Where a run writes, and the identity every record carries."""
+
+    run_dir: Path
+    run_id: str
+    seed: int
+    resume: bool = False
+
+    @property
+    def identity(self) -> dict[str, Any]:
+        """The fields every metrics record and summary carries."""
+        return {"run_id": self.run_id, "seed": self.seed}
+
+
+# ----- config options by name -------------------------------------------------------------
+def load_option(group: str, name: str) -> DictConfig:
+    """The config node of one option of a group (`sampler`, `domain`), by name.
+
+    Composes the primary config with `<group>=<name>`, so options added through Hydra's
+    search path (`hydra.searchpath=[...]`) resolve as they do on the command line.
+    """
+    from hydra import compose, initialize_config_module
+    from hydra.core.global_hydra import GlobalHydra
+    from hydra.core.hydra_config import HydraConfig
+
+    from tamp_ll.experiments.settings import register_schemas
+
+    register_schemas()
+    overrides = [f"{group}={name}"]
+    config_name = CONFIG_NAME
+    if HydraConfig.initialized():
+        hydra_cfg = HydraConfig.get()
+        if hydra_cfg.searchpath:
+            overrides.append(f"hydra.searchpath=[{','.join(hydra_cfg.searchpath)}]")
+        config_name = hydra_cfg.job.config_name or CONFIG_NAME
+    try:
+        if GlobalHydra.instance().is_initialized():
+            cfg = compose(config_name, overrides=overrides)
+        else:
+            with initialize_config_module(CONFIG_MODULE, version_base="1.3"):
+                cfg = compose(config_name, overrides=overrides)
+    except Exception as exc:  # noqa: BLE001 - Hydra raises many types
+        from tamp_ll.experiments.launch import hydra_error_line
+
+        raise ConfigError(hydra_error_line(exc)) from exc
+    node = OmegaConf.select(cfg, group.split("/")[0])
+    return OmegaConf.create(OmegaConf.to_container(node, resolve=True))
+
+
+def load_domain(name: str, **overrides: Any) -> Domain:
+    """A domain built from its config (`conf/domain/<name>.yaml`), with keys overridden."""
+    node = load_option("domain", name)
+    for key, value in overrides.items():
+        node[key] = value
+    return build_domain(node)
+
+
+def instantiate(node: Any, what: str, **kwargs: Any) -> Any:
+    """`hydra.utils.instantiate`, with the constructor's complaint as one ConfigError line."""
     from hydra.errors import InstantiationException
-    from hydra.utils import instantiate
+    from hydra.utils import instantiate as hydra_instantiate
 
     try:
-        return instantiate(node, **kwargs)
+        return hydra_instantiate(node, **kwargs)
     except InstantiationException as exc:
-        # Hydra wraps the constructor's exception; report that one, on one line.
         cause = exc.__cause__ if exc.__cause__ is not None else exc
         message = " ".join(str(cause).split())
         raise ConfigError(f"bad {what} config: {message}") from exc
+    except (ValueError, TypeError) as exc:
+        raise ConfigError(f"bad {what} config: {' '.join(str(exc).split())}") from exc
 
 
-def build_domain(cfg: DictConfig) -> Domain:
-    """Instantiate `cfg.domain`."""
-    return _instantiate(cfg.domain, "domain")
+# ----- building from config ---------------------------------------------------------------
+def build_domain(cfg: DictConfig | dict[str, Any]) -> Domain:
+    """Instantiate a domain node (`cfg.domain`, or a node itself)."""
+    node = cfg.domain if isinstance(cfg, DictConfig) and "domain" in cfg else cfg
+    return instantiate(node, "domain")
 
 
-def build_sampler(cfg: DictConfig, domain: Domain, **kwargs: Any) -> Sampler:
-    """Instantiate `cfg.sampler`, handing it the domain when its constructor takes one."""
+def build_sampler(node: Any, domain: Domain, **kwargs: Any) -> Sampler:
+    """Instantiate a sampler node, handing it the domain when its constructor takes one."""
+    import inspect
+
     from hydra.utils import get_class
 
-    target = get_class(cfg.sampler._target_)
+    target = get_class(node["_target_"])
     if "domain" in inspect.signature(target).parameters:
         kwargs["domain"] = domain
-    return _instantiate(cfg.sampler, "sampler", **kwargs)
+    return instantiate(node, "sampler", **kwargs)
 
 
-def build_trainer_settings(cfg: DictConfig):  # noqa: ANN201 - TrainerSettings (imports torch)
-    """`cfg.trainer` as validated settings."""
-    from tamp_ll.learning.fitting import TrainerSettings
-
-    try:
-        return settings_from(
-            TrainerSettings, OmegaConf.to_container(cfg.trainer, resolve=True), "trainer"
-        )
-    except (TypeError, ValueError) as exc:
-        raise ConfigError(f"bad trainer config: {exc}") from exc
+def container(node: Any) -> dict[str, Any]:
+    """A config node as a plain dict (resolved)."""
+    if isinstance(node, DictConfig):
+        value = OmegaConf.to_container(node, resolve=True)
+        assert isinstance(value, dict)
+        return value
+    return dict(node)
 
 
 def build_planner_config(cfg: DictConfig) -> PlannerConfig:
     """Validated planner settings from `cfg.planner`."""
-    values = OmegaConf.to_container(cfg.planner, resolve=True)
-    assert isinstance(values, dict)
     try:
-        return settings_from(PlannerConfig, values, "planner")
+        return settings_from(PlannerConfig, container(cfg.planner), "planner")
     except (PlannerConfigError, ValueError, TypeError) as exc:
         raise ConfigError(str(exc)) from exc
 
 
-def positive_int(cfg: DictConfig, key: str) -> int:
-    """Read a config key that must be a positive integer."""
+def build_model_config(cfg: DictConfig):  # noqa: ANN201 - DiffusionConfig
+    """Validated diffusion settings from `cfg.model`."""
+    from tamp_ll.models.config import DiffusionConfig
+
+    try:
+        return settings_from(DiffusionConfig, container(cfg.model), "model")
+    except (ValueError, TypeError) as exc:
+        raise ConfigError(str(exc)) from exc
+
+
+def build_nsrt_config(cfg: DictConfig):  # noqa: ANN201 - NSRTConfig
+    """Validated NSRT settings from `cfg.nsrt`."""
+    from tamp_ll.models.config import NSRTConfig
+
+    try:
+        return settings_from(NSRTConfig, container(cfg.nsrt), "nsrt")
+    except (ValueError, TypeError) as exc:
+        raise ConfigError(str(exc)) from exc
+
+
+def build_trainer_settings(cfg: DictConfig):  # noqa: ANN201 - TrainerSettings
+    """Validated `cfg.trainer`."""
+    from tamp_ll.models.config import TrainerSettings
+
+    try:
+        return settings_from(TrainerSettings, container(cfg.trainer), "trainer")
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"bad trainer config: {exc}") from exc
+
+
+def build_aux_norm_settings(cfg: DictConfig):  # noqa: ANN201 - AuxNormSettings
+    """`cfg.aux_norm` without the cache location, validated."""
+    from tamp_ll.learning.aux_norm import AuxNormSettings
+
+    values = {k: v for k, v in container(cfg.aux_norm).items() if k != "cache_dir"}
+    try:
+        return settings_from(AuxNormSettings, values, "aux_norm")
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(str(exc)) from exc
+
+
+def build_logger(cfg: DictConfig, run_dir: Path):  # noqa: ANN201 - RunLogger
+    """The configured Lightning logger in the run directory, wrapped as a RunLogger."""
+    from tamp_ll.experiments.loggers import RunLogger
+
+    logger = RunLogger(instantiate(cfg.logger, "logger", save_dir=str(run_dir)))
+    logger.log_config(container(cfg))
+    return logger
+
+
+def positive_int(cfg: DictConfig, key: str, minimum: int = 1) -> int:
+    """Read a config key that must be an integer of at least `minimum`."""
     value = OmegaConf.select(cfg, key)
-    if not isinstance(value, int) or isinstance(value, bool) or value <= 0:
-        raise ConfigError(f"{key} must be a positive integer, got {value!r}")
+    if not isinstance(value, int) or isinstance(value, bool) or value < minimum:
+        kind = "a positive integer" if minimum == 1 else f"an integer >= {minimum}"
+        raise ConfigError(f"{key} must be {kind}, got {value!r}")
     return value
 
 
-def seed_everything(seed: int, torch_threads: int | None = None) -> None:
-    """Seed Python, NumPy and torch from one integer (and cap torch's intra-op threads)."""
-    import torch
-
-    random.seed(seed)
-    np.random.seed(seed % 2**32)
-    torch.manual_seed(seed)
-    if torch_threads:
-        # The reverse process is a chain of tiny matrix products: extra threads only add
-        # synchronization, and they fight parallel Hydra jobs for the cores.
-        torch.set_num_threads(int(torch_threads))
+def positive_float(cfg: DictConfig, key: str) -> float:
+    """Read a config key that must be a positive finite number."""
+    value = OmegaConf.select(cfg, key)
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise ConfigError(f"{key} must be a positive finite number, got {value!r}")
+    if value <= 0:
+        raise ConfigError(f"{key} must be a positive finite number, got {value!r}")
+    return float(value)
 
 
-def problem_rngs(
-    seed: int, index: int, stream: int = 0
-) -> tuple[np.random.Generator, np.random.Generator]:
-    """(task generator rng, planner rng) for problem `index`: same seed, same problems."""
-    return (
-        np.random.default_rng([seed, stream, index, 0]),
-        np.random.default_rng([seed, stream, index, 1]),
-    )
+# ----- validation -------------------------------------------------------------------------
+def check_task_generation(domain: Domain, what: str = "domain") -> None:
+    """Generate one problem (of each suite member): infeasible sizes fail here, fast."""
+    members = getattr(domain, "members", None)
+    try:
+        if members:
+            for name in members:
+                domain.sample_task_from(name, np.random.default_rng(0))
+        else:
+            domain.sample_task(np.random.default_rng(0))
+    except (RuntimeError, ValueError) as exc:
+        raise ConfigError(f"bad {what} config: {exc}") from exc
 
 
+def validate_common(cfg: DictConfig) -> None:
+    """Checks every experiment shares: seed, threads, budgets, models, logger, domain."""
+    seed = cfg.seed
+    if not 0 <= seed <= MAX_SEED:
+        raise ConfigError(f"seed must be an integer in [0, 2**63 - 1], got {seed}")
+    if cfg.torch_threads is not None and cfg.torch_threads < 1:
+        raise ConfigError(
+            f"torch_threads must be a positive integer or null, got {cfg.torch_threads}"
+        )
+    positive_int(cfg, "num_problems")
+    positive_int(cfg, "render_plans", minimum=0)
+    build_planner_config(cfg)
+    build_model_config(cfg)
+    build_nsrt_config(cfg)
+    build_trainer_settings(cfg)
+    build_aux_norm_settings(cfg)
+    validate_logger(cfg)
+
+
+def validate_logger(cfg: DictConfig) -> None:
+    """The logger's target exists and its settings make sense (nothing is started)."""
+    from tamp_ll.experiments.loggers import LoggerConfigError, check_wandb_mode
+
+    target = str(cfg.logger.get("_target_", ""))
+    if target.endswith("wandb_logger"):
+        try:
+            check_wandb_mode(str(cfg.logger.get("mode", "offline")))
+        except LoggerConfigError as exc:
+            raise ConfigError(str(exc)) from exc
+
+
+# ----- planning and records ---------------------------------------------------------------
 def problem_record(index: int, domain_name: str, result: PlanResult) -> dict[str, Any]:
-    """One `metrics.jsonl` line."""
+    """One `metrics.jsonl` line (experiments add the run's identity)."""
     return {
         "index": index,
         "domain": domain_name,
@@ -121,24 +271,29 @@ def problem_record(index: int, domain_name: str, result: PlanResult) -> dict[str
     }
 
 
-@dataclass
 class MetricsWriter:
-    """Appends one JSON line per problem and flushes it at once."""
+    """Appends one JSON line per record and flushes it at once."""
 
-    path: Path
-
-    def __post_init__(self) -> None:
+    def __init__(self, path: Path, identity: dict[str, Any] | None = None) -> None:
+        self.path = path
+        self.identity = dict(identity or {})
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._file = self.path.open("a")
 
     def write(self, record: dict[str, Any]) -> None:
-        """Append and flush one record."""
-        self._file.write(json.dumps(record, sort_keys=True) + "\n")
+        """Append and flush one record (with the run's identity)."""
+        self._file.write(json.dumps({**record, **self.identity}, sort_keys=True) + "\n")
         self._file.flush()
 
     def close(self) -> None:
         """Close the file."""
         self._file.close()
+
+    def __enter__(self) -> MetricsWriter:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
 
 def plan_problems(
@@ -155,11 +310,17 @@ def plan_problems(
     desc: str = "plan",
     progress: bool = True,
     on_result: Callable[[int, Task, PlanResult], None] | None = None,
+    records: list[dict[str, Any]] | None = None,
 ) -> tuple[list[dict[str, Any]], list[str]]:
-    """Plan the problems of one seeded stream; returns (records, rendered image names)."""
-    records: list[dict[str, Any]] = []
+    """Plan the problems of one seeded stream; returns (records, rendered image names).
+
+    `records`, when given, is filled as problems finish, so a caller interrupted midway
+    still has what finished.
+    """
+    records = [] if records is None else records
     images: list[str] = []
     indices = list(indices)
+    can_render = render_dir is not None and domain.can_render
     bar = tqdm(indices, desc=desc, disable=not progress)
     for index in bar:
         task_rng, plan_rng = problem_rngs(seed, index, stream)
@@ -173,7 +334,8 @@ def plan_problems(
             logger.log(record, step=len(records) - 1)
         if on_result is not None:
             on_result(index, task, result)
-        if render_dir is not None and result.solved and len(images) < render_plans:
+        if can_render and result.solved and len(images) < render_plans:
+            assert render_dir is not None
             image = render_dir / f"plan_{index:04d}.png"
             domain.render(task.init, image, result.plan_steps)
             images.append(image.name)
@@ -183,24 +345,30 @@ def plan_problems(
 
 
 def summarize(records: Iterable[dict[str, Any]], wall_time_s: float) -> dict[str, Any]:
-    """Aggregate per-problem records into the summary every experiment writes."""
+    """Aggregate per-problem records into the summary every experiment writes.
+
+    The headline number, as in the paper, is `mean_samples_per_attempted`: samples per
+    attempted problem with an unsolved problem charged B.
+    """
     records = list(records)
     solved = [r for r in records if r["solved"]]
     drawn = sum(r["num_samples_drawn"] for r in records)
     phases = ("task_planning_s", "sampling_s", "simulation_s", "bookkeeping_s", "total_s")
     time_totals = {p: sum(r["timings"][p] for r in records) for p in phases}
     planning_time = time_totals["total_s"]
+    total = sum(r["num_samples"] for r in records)
     return {
         "num_problems": len(records),
         "num_solved": len(solved),
         "solve_rate": len(solved) / len(records) if records else 0.0,
+        "mean_samples_per_attempted": total / len(records) if records else None,
         "mean_samples_per_solved": (
             float(np.mean([r["num_samples"] for r in solved])) if solved else None
         ),
         "median_samples_per_solved": (
             float(np.median([r["num_samples"] for r in solved])) if solved else None
         ),
-        "total_samples": sum(r["num_samples"] for r in records),
+        "total_samples": total,
         "total_samples_drawn": drawn,
         "wall_time_s": wall_time_s,
         "planning_time_s": planning_time,
@@ -208,10 +376,3 @@ def summarize(records: Iterable[dict[str, Any]], wall_time_s: float) -> dict[str
         "time_breakdown_s": {p[:-2]: time_totals[p] for p in phases[:-1]},
         "mean_time_per_problem_s": planning_time / len(records) if records else None,
     }
-
-
-def build_logger(cfg: DictConfig, run_dir: Path):  # noqa: ANN201 - ExperimentLogger
-    """Instantiate `cfg.logger` into the run directory and start it with the run config."""
-    logger = _instantiate(cfg.logger, "logger", run_dir=str(run_dir))
-    logger.start(OmegaConf.to_container(cfg, resolve=True))
-    return logger

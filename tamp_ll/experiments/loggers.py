@@ -1,12 +1,23 @@
-"""Experiment loggers selected by the `logger` config group: none, csv, wandb (offline)."""
+"""Experiment loggers (`logger=none|csv|wandb`): Lightning's CSVLogger and WandbLogger.
+
+metrics.jsonl and summary.json are always written; a logger adds a copy of the numeric
+fields of every record: `metrics.csv` in the run directory, or an offline wandb run under
+it (`logger.mode=online` syncs, and then needs an API key).
+"""
 
 from __future__ import annotations
 
-import csv
-import json
+import netrc
 import os
+import warnings
 from pathlib import Path
 from typing import Any
+
+WANDB_MODES = ("offline", "online", "disabled")
+
+
+class LoggerConfigError(ValueError):
+    """A logger setting that cannot work."""
 
 
 def flatten(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -21,119 +32,108 @@ def flatten(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
     return out
 
 
-class ExperimentLogger:
-    """No-op logger; the base of the others."""
-
-    def __init__(self, run_dir: str | Path) -> None:
-        self.run_dir = Path(run_dir)
-
-    def start(self, config: dict[str, Any]) -> None:
-        """Called once with the resolved run config."""
-
-    def log(self, record: dict[str, Any], step: int) -> None:
-        """Called after each problem (or update) with a JSON-able record."""
-
-    def log_summary(self, summary: dict[str, Any]) -> None:
-        """Called once at the end."""
-
-    def finish(self) -> None:
-        """Close files / runs."""
+def numeric(record: dict[str, Any]) -> dict[str, float]:
+    """The numeric (and boolean, as 0 / 1) fields of a record, flattened."""
+    values: dict[str, float] = {}
+    for key, value in flatten(record).items():
+        if isinstance(value, bool):
+            values[key] = float(value)
+        elif isinstance(value, int | float):
+            values[key] = float(value)
+    return values
 
 
-class NullLogger(ExperimentLogger):
-    """`logger=none`: metrics.jsonl and summary.json only."""
+def csv_logger(save_dir: str | Path) -> Any:
+    """`logger=csv`: `metrics.csv` in the run directory (columns grow with new keys)."""
+    from lightning.pytorch.loggers import CSVLogger
+
+    warnings.filterwarnings("ignore", message=r".*Experiment logs directory.*")
+    return CSVLogger(save_dir=str(save_dir), name="", version="", flush_logs_every_n_steps=1)
 
 
-class CsvLogger(ExperimentLogger):
-    """`logger=csv`: one CSV row per record, columns fixed by the first record."""
-
-    def __init__(self, run_dir: str | Path, filename: str = "metrics.csv") -> None:
-        super().__init__(run_dir)
-        self.path = self.run_dir / filename
-        self._file = None
-        self._writer: csv.DictWriter | None = None
-
-    def log(self, record: dict[str, Any], step: int) -> None:
-        """Append a row; dict-valued fields that vary (source counts) go in as JSON."""
-        row = {"step": step}
-        for key, value in record.items():
-            if key == "source_counts":
-                row[key] = json.dumps(value, sort_keys=True)
-            elif isinstance(value, dict):
-                row.update(flatten(value, f"{key}/"))
-            else:
-                row[key] = value
-        if self._writer is None:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            self._file = self.path.open("w", newline="")
-            self._writer = csv.DictWriter(self._file, fieldnames=list(row), extrasaction="ignore")
-            self._writer.writeheader()
-        self._writer.writerow(row)
-        assert self._file is not None
-        self._file.flush()
-
-    def finish(self) -> None:
-        """Close the CSV file."""
-        if self._file is not None:
-            self._file.close()
-
-
-class WandbLogger(ExperimentLogger):
-    """`logger=wandb`: a wandb run under the run directory, offline unless `mode` says otherwise."""
-
-    def __init__(
-        self,
-        run_dir: str | Path,
-        project: str = "tamp_ll",
-        mode: str = "offline",
-        name: str | None = None,
-        group: str | None = None,
-        tags: list[str] | None = None,
-    ) -> None:
-        super().__init__(run_dir)
-        self.project, self.mode, self.name, self.group = project, mode, name, group
-        self.tags = list(tags or [])
-        self._run = None
-
-    def start(self, config: dict[str, Any]) -> None:
-        """Open the run (about 2 s)."""
-        os.environ.setdefault("WANDB_SILENT", "true")
-        import wandb
-
-        self.run_dir.mkdir(parents=True, exist_ok=True)
-        self._run = wandb.init(
-            project=self.project,
-            mode=self.mode,
-            dir=str(self.run_dir),
-            name=self.name,
-            group=self.group,
-            tags=self.tags,
-            config=config,
-            reinit="finish_previous",
+def check_wandb_mode(mode: str) -> None:
+    """A clear error for an unknown mode, or for online without credentials."""
+    if mode not in WANDB_MODES:
+        raise LoggerConfigError(
+            f"unknown logger.mode '{mode}' (choose from: {', '.join(WANDB_MODES)})"
+        )
+    if mode == "online" and not _has_wandb_key():
+        raise LoggerConfigError(
+            "logger.mode=online needs a wandb API key (set WANDB_API_KEY or run `wandb login`)"
         )
 
+
+def _has_wandb_key() -> bool:
+    if os.environ.get("WANDB_API_KEY"):
+        return True
+    try:
+        hosts = netrc.netrc().hosts
+    except (FileNotFoundError, netrc.NetrcParseError, OSError):
+        return False
+    return any("wandb" in host for host in hosts)
+
+
+def wandb_logger(
+    save_dir: str | Path,
+    project: str = "tamp_ll",
+    mode: str = "offline",
+    name: str | None = None,
+    group: str | None = None,
+    tags: list[str] | None = None,
+) -> Any:
+    """`logger=wandb`: a run under `<run dir>/wandb`, offline unless `mode=online`."""
+    check_wandb_mode(mode)
+    os.environ.setdefault("WANDB_SILENT", "true")
+    os.environ["WANDB_MODE"] = mode
+    from lightning.pytorch.loggers import WandbLogger
+
+    return WandbLogger(
+        save_dir=str(save_dir),
+        project=project,
+        name=name,
+        offline=mode == "offline",
+        mode=mode,
+        group=group,
+        tags=list(tags or []),
+    )
+
+
+def no_logger(save_dir: str | Path) -> None:
+    """`logger=none`: metrics.jsonl and summary.json only."""
+    return None
+
+
+class RunLogger:
+    """What experiments call: records, curves and the summary, into the configured logger."""
+
+    def __init__(self, backend: Any = None) -> None:
+        self.backend = backend
+
+    def log_config(self, config: dict[str, Any]) -> None:
+        """The resolved run config (wandb config, CSV hparams.yaml)."""
+        if self.backend is not None:
+            self.backend.log_hyperparams(flatten(config))
+
     def log(self, record: dict[str, Any], step: int) -> None:
-        """Numeric fields only, flattened."""
-        if self._run is None:
-            return
-        values = {
-            k: v
-            for k, v in flatten(record).items()
-            if isinstance(v, int | float) and not isinstance(v, bool)
-        }
-        values.update({k: int(v) for k, v in flatten(record).items() if isinstance(v, bool)})
-        self._run.log(values, step=step)
+        """The numeric fields of one record."""
+        if self.backend is not None:
+            self.backend.log_metrics(numeric(record), step=step)
 
     def log_summary(self, summary: dict[str, Any]) -> None:
-        """Store the summary in the run's summary."""
-        if self._run is None:
+        """The run's summary (wandb run summary; nothing extra for CSV)."""
+        if self.backend is None or not hasattr(self.backend, "experiment"):
             return
-        for key, value in flatten(summary).items():
-            if value is not None:
-                self._run.summary[key] = value
+        run = self.backend.experiment
+        if hasattr(run, "summary"):
+            for key, value in numeric(summary).items():
+                run.summary[key] = value
 
-    def finish(self) -> None:
-        """wandb.finish() for this run."""
-        if self._run is not None:
-            self._run.finish()
-            self._run = None
+    def finish(self, status: str = "success") -> None:
+        """Flush files and close runs (wandb.finish for wandb)."""
+        if self.backend is None:
+            return
+        self.backend.finalize(status)
+        run = getattr(self.backend, "_experiment", None)
+        if run is not None and hasattr(run, "finish"):
+            run.finish()
+        self.backend = None

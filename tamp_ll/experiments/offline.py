@@ -1,7 +1,11 @@
-"""`experiment=offline`: learn samplers from K uniform-solved problems, compare on fresh ones.
+"""`experiment=offline`: learn samplers from K solved problems, compare them on fresh ones.
 
-Training problems and evaluation problems come from different seeded streams, and every
-evaluated sampler sees exactly the same evaluation problems.
+Per domain (each member of a suite), the uniform sampler plans a seeded training stream until
+K problems are solved (`offline.num_train_problems`; cached and nested in K); the bank is
+fitted on the plans' steps; then every sampler in `offline.eval_samplers` plans the same
+fresh problems of each domain. Methods with `training_scope: domain` use models fitted on
+that domain's data alone; `training_scope: all` (the cross-domain samplers) use generic
+models fitted on every domain's data pooled.
 """
 
 from __future__ import annotations
@@ -11,236 +15,448 @@ import time
 from pathlib import Path
 from typing import Any
 
-from omegaconf import DictConfig, OmegaConf
-from tqdm import tqdm
+from omegaconf import DictConfig
 
 from tamp_ll.core.interfaces import Domain
 from tamp_ll.core.io import write_json_atomic
-from tamp_ll.experiments.aux_norm import aux_norm_settings
+from tamp_ll.core.keys import controller_key
+from tamp_ll.core.seeding import seed_everything
 from tamp_ll.experiments.common import (
     ConfigError,
     MetricsWriter,
+    RunContext,
+    RunInterrupted,
+    build_aux_norm_settings,
     build_domain,
     build_logger,
+    build_model_config,
+    build_nsrt_config,
     build_planner_config,
+    build_sampler,
     build_trainer_settings,
-    plan_problems,
+    check_task_generation,
+    container,
+    load_option,
     positive_int,
-    problem_rngs,
-    seed_everything,
     summarize,
 )
-from tamp_ll.learning.aux_norm import load_or_estimate
-from tamp_ll.learning.dataset import TransitionDataset, TransitionStore
-from tamp_ll.learning.records import records_from_result
-from tamp_ll.planning.sesame import SeSamEPlanner
-from tamp_ll.samplers.bank import GENERIC, MODES, NSRT, SPECIALIZED, BankSampler, SamplerBank
-from tamp_ll.samplers.uniform import UniformSampler
+from tamp_ll.experiments.parallel import PlanRecipe, plan_indices, plan_one
+from tamp_ll.experiments.parallel import build as build_recipe
+from tamp_ll.learning.aux_norm import config_key, load_or_estimate
+from tamp_ll.learning.dataset import TransitionDataset
+from tamp_ll.learning.demonstrations import DemonstrationCache
+from tamp_ll.learning.updates import update_bank
+from tamp_ll.models.bank import CheckpointError, ModelBank, ModelSpec
+from tamp_ll.samplers.base import LearnedSampler, required_models
 
 log = logging.getLogger(__name__)
 TRAIN_STREAM, EVAL_STREAM = 1, 2
-CHUNK_PROBLEMS = 25  # demonstrations per dataset chunk file
+CROSS_DOMAIN = "cross_domain"  # the bank of generic models fitted on every domain's data
+UNIFORM_SAMPLER = {"_target_": "tamp_ll.samplers.uniform.UniformSampler"}
 
 
-def collect_demonstrations(
-    domain: Domain,
-    planner: SeSamEPlanner,
-    seed: int,
-    num_solved: int,
-    max_attempts: int,
-    store: TransitionStore | None = None,
-    include_failures: bool = True,
-    progress: bool = True,
-) -> tuple[TransitionDataset, dict[str, int]]:
-    """Plan with the uniform sampler until `num_solved` problems are solved; keep their records.
-
-    Success records come from the solved plans; the failed samples of every attempted
-    problem are kept too (the NSRT classifier's negatives).
-    """
-    dataset, pending = TransitionDataset(), TransitionDataset()
-    solved = attempted = 0
-    bar = tqdm(total=num_solved, desc=f"collect {domain.name}", disable=not progress)
-    sampler = UniformSampler()
-    while solved < num_solved and attempted < max_attempts:
-        task_rng, plan_rng = problem_rngs(seed, attempted, TRAIN_STREAM)
-        task = domain.sample_task(task_rng)
-        result = planner.solve(task, sampler, plan_rng)
-        attempted += 1
-        pending.add(records_from_result(domain, task, result, include_failures))
-        if result.solved:
-            solved += 1
-            bar.update(1)
-        if store is not None and (attempted % CHUNK_PROBLEMS == 0 or solved == num_solved):
-            store.append(pending)
-            dataset.extend(pending)
-            pending = TransitionDataset()
-    bar.close()
-    if len(pending):
-        if store is not None:
-            store.append(pending)
-        dataset.extend(pending)
-    return dataset, {"num_solved": solved, "num_attempted": attempted}
+# ----- what is evaluated ------------------------------------------------------------------
+def sampler_node(entry: str) -> DictConfig:
+    """The config of an `eval_samplers` entry: `<sampler>` or `<sampler>@<weighting>`."""
+    name, _, weighting = entry.partition("@")
+    node = load_option("sampler", name)
+    if weighting:
+        node.weighting = load_option("sampler/weighting", weighting).weighting
+    return node
 
 
-def run(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
-    """Collect, fit the bank, evaluate every sampler in `offline.eval_samplers`."""
+def members_of(cfg: DictConfig, domain: Domain) -> list[tuple[str, dict[str, Any]]]:
+    """(name, resolved config) of each domain the study covers: a suite's members, or itself."""
+    members = getattr(domain, "members", None)
+    if members:
+        return [(name, container(cfg.domain.members[name])) for name in members]
+    return [(domain.name, container(cfg.domain))]
+
+
+def eval_entries(cfg: DictConfig) -> list[str]:
+    """The evaluated samplers, checked: a non-empty list without repeats."""
+    entries = [str(e) for e in cfg.offline.eval_samplers]
+    if not entries:
+        raise ConfigError("offline.eval_samplers is empty")
+    repeated = sorted({e for e in entries if entries.count(e) > 1})
+    if repeated:
+        raise ConfigError(f"offline.eval_samplers lists {', '.join(repeated)} twice")
+    return entries
+
+
+def validate(cfg: DictConfig) -> None:
+    """Sizes, samplers, checkpoint and domain, before anything is collected."""
     off = cfg.offline
-    seed = int(cfg.seed)
     num_train = positive_int(cfg, "offline.num_train_problems")
-    num_eval = positive_int(cfg, "offline.num_eval_problems")
+    positive_int(cfg, "offline.num_eval_problems")
     max_attempts = positive_int(cfg, "offline.max_train_attempts")
-    samplers = list(off.eval_samplers)
-    unknown = [s for s in samplers if s not in MODES]
-    if unknown:
+    positive_int(cfg, "offline.workers")
+    if off.max_other_records is not None:
+        positive_int(cfg, "offline.max_other_records", minimum=0)
+    if max_attempts < num_train:
         raise ConfigError(
-            f"unknown offline.eval_samplers {unknown} (choose from: {', '.join(MODES)})"
+            f"offline.max_train_attempts ({max_attempts}) is below "
+            f"offline.num_train_problems ({num_train})"
         )
-    planner_config = build_planner_config(cfg)
-    trainer = build_trainer_settings(cfg)
     domain = build_domain(cfg)
+    check_task_generation(domain)
+    for entry in eval_entries(cfg):
+        build_sampler(sampler_node(entry), domain)
+    if off.bank_checkpoint:
+        load_banks(Path(str(off.bank_checkpoint)), members_of(cfg, domain))
+
+
+# ----- banks --------------------------------------------------------------------------------
+def bank_paths(run_dir: Path, members: list[tuple[str, Any]]) -> dict[str, Path]:
+    """Where the banks of a run live: bank.pt for one domain; banks/<member>.pt for a suite."""
+    if len(members) == 1:
+        return {members[0][0]: run_dir / "bank.pt", CROSS_DOMAIN: run_dir / "bank.pt"}
+    paths = {name: run_dir / "banks" / f"{name}.pt" for name, _ in members}
+    paths[CROSS_DOMAIN] = run_dir / "banks" / f"{CROSS_DOMAIN}.pt"
+    return paths
+
+
+def load_banks(path: Path, members: list[tuple[str, Any]]) -> dict[str, ModelBank]:
+    """Banks from `offline.bank_checkpoint`: one bank.pt, or a run's directory of banks."""
+    try:
+        if path.is_file():
+            bank = ModelBank.load(path)
+            return {name: bank for name in [*(m for m, _ in members), CROSS_DOMAIN]}
+        if path.is_dir():
+            banks = {}
+            for name, file in bank_paths(path, members).items():
+                banks[name] = ModelBank.load(file)
+            return banks
+        raise CheckpointError(f"bank checkpoint not found: {path}")
+    except CheckpointError as exc:
+        raise ConfigError(f"bad offline.bank_checkpoint: {exc}") from exc
+
+
+def _specs(samplers: dict[str, Any], scope: str) -> list[ModelSpec]:
+    specs: list[ModelSpec] = []
+    for sampler in samplers.values():
+        if isinstance(sampler, LearnedSampler) and sampler.training_scope == scope:
+            specs += [s for s in required_models(sampler) if s not in specs]
+    return specs
+
+
+def collect(
+    cfg: DictConfig, name: str, node: dict[str, Any], seed: int
+) -> tuple[TransitionDataset, dict[str, int]]:
+    """The uniform sampler's records on one domain's training stream, until K are solved."""
+    off = cfg.offline
+    recipe = PlanRecipe(
+        domain=node,
+        sampler=UNIFORM_SAMPLER,
+        planner=container(cfg.planner),
+        record_transitions=True,
+        include_failures=bool(off.include_failures),
+        max_other_records=off.max_other_records,
+        torch_threads=cfg.torch_threads,
+    ).with_token()
+    built = build_recipe(recipe)
+
+    def plan(index: int) -> tuple[bool, list]:
+        outcome, result, _ = plan_one(built, recipe, seed, TRAIN_STREAM, index)
+        return result.solved, outcome.transitions
+
+    meta = {
+        "domain": config_key(built.domain, node),
+        "planner": container(cfg.planner),
+        "include_failures": bool(off.include_failures),
+        "max_other_records": off.max_other_records,
+        "seed": seed,
+    }
+    folder = Path(str(cfg.aux_norm.cache_dir)) / "demonstrations" / f"{meta['domain']}-seed{seed}"
+    num_train, max_attempts = int(off.num_train_problems), int(off.max_train_attempts)
+    if off.cache_demonstrations:
+        data, stats = DemonstrationCache(folder, meta).collect(plan, num_train, max_attempts)
+    else:
+        data, stats = _collect_uncached(plan, num_train, max_attempts)
+    if stats.num_solved < num_train:
+        raise ConfigError(
+            f"the uniform sampler solved {stats.num_solved} of {stats.num_attempted} {name} "
+            f"training problems, fewer than offline.num_train_problems={num_train}; raise "
+            "offline.max_train_attempts"
+        )
+    return data, {
+        "num_solved": stats.num_solved,
+        "num_attempted": stats.num_attempted,
+        "from_cache": stats.from_cache,
+    }
+
+
+def _collect_uncached(plan: Any, num_solved: int, max_attempts: int):  # noqa: ANN202
+    from tamp_ll.learning.demonstrations import DemonstrationStats
+
+    data, solved, attempted = TransitionDataset(), 0, 0
+    while solved < num_solved and attempted < max_attempts:
+        ok, records = plan(attempted)
+        data.add(records)
+        solved += ok
+        attempted += 1
+    return data, DemonstrationStats(solved, attempted, 0)
+
+
+def train_banks(
+    cfg: DictConfig,
+    members: list[tuple[str, dict[str, Any]]],
+    samplers: dict[str, Any],
+    seed: int,
+    run_dir: Path,
+    summary: dict[str, Any],
+) -> dict[str, ModelBank]:
+    """Collect each domain's data and fit the banks its samplers need (then save them)."""
+    trainer = build_trainer_settings(cfg)
+    aux_settings = build_aux_norm_settings(cfg)
+    model_cfg, nsrt_cfg = container(cfg.model), container(cfg.nsrt)
+    domain_specs, all_specs = _specs(samplers, "domain"), _specs(samplers, "all")
+    # Typed models are the same whichever scope asks for them: fit them once, per domain.
+    per_domain = domain_specs + [s for s in all_specs if s.pooling == "specialized"]
+    per_domain = list(dict.fromkeys(per_domain))
+    single = len(members) == 1
+    if single:
+        per_domain = list(dict.fromkeys(per_domain + all_specs))
+    banks: dict[str, ModelBank] = {}
+    pooled = TransitionDataset()
+    controllers_all: dict[str, Any] = {}
+    train_info: dict[str, Any] = {}
+    for name, node in members:
+        domain = build_domain(node)
+        t0 = time.perf_counter()
+        data, stats = collect(cfg, name, node, seed)
+        collect_s = time.perf_counter() - t0
+        pooled.extend(data)
+        controllers = {controller_key(domain, c): c for c in domain.controllers}
+        controllers_all.update(controllers)
+        norms, norm_path, hit = load_or_estimate(
+            domain, seed, cfg.aux_norm.cache_dir, aux_settings, config_key(domain, node)
+        )
+        bank = ModelBank(
+            model_cfg,
+            nsrt_cfg,
+            {k: v.tolist() for k, v in norms.items()},
+            seed,
+            meta={
+                "domain": name,
+                "num_train_problems": int(cfg.offline.num_train_problems),
+                **stats,
+            },
+        )
+        t1 = time.perf_counter()
+        updates = update_bank(
+            bank, data, None, per_domain, controllers, positives="success", trainer=trainer
+        )
+        banks[name] = bank
+        train_info[name] = {
+            **stats,
+            "records": data.counts(),
+            "models": {u.model: u.new_records for u in updates},
+            "collect_s": collect_s,
+            "fit_s": time.perf_counter() - t1,
+            "aux_norm_cache": {"path": str(norm_path), "hit": hit},
+        }
+        log.info(
+            "%s: collected %s in %.0f s; fitted %d models in %.0f s",
+            name,
+            stats,
+            collect_s,
+            len(updates),
+            train_info[name]["fit_s"],
+        )
+    if single:
+        banks[CROSS_DOMAIN] = banks[members[0][0]]
+    else:
+        banks[CROSS_DOMAIN] = _cross_domain_bank(
+            cfg, members, banks, pooled, all_specs, controllers_all, seed, trainer, train_info
+        )
+    paths = bank_paths(run_dir, members)
+    for name, bank in banks.items():
+        if name == CROSS_DOMAIN and single:
+            continue
+        bank.save(paths[name])
+    summary["train"] = train_info
+    return banks
+
+
+def _cross_domain_bank(cfg, members, banks, pooled, all_specs, controllers, seed, trainer, info):  # noqa: ANN001, ANN202
+    """Generic models on every domain's data; the typed models borrowed from each domain."""
+    suite = build_domain(cfg)
+    norms, _, _ = load_or_estimate(
+        suite,
+        seed,
+        cfg.aux_norm.cache_dir,
+        build_aux_norm_settings(cfg),
+        config_key(suite, container(cfg.domain)),
+    )
+    bank = ModelBank(
+        container(cfg.model),
+        container(cfg.nsrt),
+        {k: v.tolist() for k, v in norms.items()},
+        seed,
+        meta={"domain": CROSS_DOMAIN, "num_train_problems": int(cfg.offline.num_train_problems)},
+    )
+    t0 = time.perf_counter()
+    generic = [s for s in all_specs if s.pooling == "generic"]
+    updates = update_bank(
+        bank, pooled, None, generic, controllers, positives="success", trainer=trainer
+    )
+    for name, _ in members:
+        for kind, key, model in banks[name].models():
+            if kind in {s.kind for s in all_specs if s.pooling == "specialized"}:
+                bank.put(kind, key, model)
+        for key, schema in banks[name].schemas.items():
+            for domain in banks[name].domains:
+                bank.register(domain, key, schema)
+    info[CROSS_DOMAIN] = {
+        "models": {u.model: u.new_records for u in updates},
+        "fit_s": time.perf_counter() - t0,
+    }
+    return bank
+
+
+# ----- evaluation ---------------------------------------------------------------------------
+def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
+    """Collect, fit the banks, evaluate every sampler in `offline.eval_samplers`."""
+    off = cfg.offline
+    seed = ctx.seed
     seed_everything(seed, cfg.torch_threads)
-    planner = SeSamEPlanner(domain, planner_config)
-    logger = build_logger(cfg, run_dir)
+    build_model_config(cfg)
+    build_nsrt_config(cfg)
+    planner_config = build_planner_config(cfg)
+    domain = build_domain(cfg)
+    members = members_of(cfg, domain)
+    entries = eval_entries(cfg)
+    nodes = {entry: container(sampler_node(entry)) for entry in entries}
+    samplers = {entry: build_sampler(nodes[entry], domain) for entry in entries}
+    logger = build_logger(cfg, ctx.run_dir)
     start = time.perf_counter()
     summary: dict[str, Any] = {
         "experiment": "offline",
         "domain": domain.name,
-        "seed": seed,
+        "domains": [m for m, _ in members],
         "planner": planner_config.__dict__,
+        "num_train_problems": int(off.num_train_problems),
+        "samplers": {},
+        **ctx.identity,
     }
+    phase = "collecting and fitting"
+    status = "success"
     try:
         if off.bank_checkpoint:
-            bank = SamplerBank.load(off.bank_checkpoint, trainer)
+            banks = load_banks(Path(str(off.bank_checkpoint)), members)
             summary["bank_checkpoint"] = str(off.bank_checkpoint)
+            summary["num_train_problems"] = banks[members[0][0]].meta.get("num_train_problems")
         else:
-            bank = _train_bank(
-                cfg,
-                domain,
-                planner,
-                seed,
-                num_train,
-                max_attempts,
-                samplers,
-                trainer,
-                run_dir,
-                summary,
+            banks = train_banks(cfg, members, samplers, seed, ctx.run_dir, summary)
+        phase = "evaluating"
+        for step, entry in enumerate(entries):
+            summary["samplers"][entry] = evaluate(
+                cfg, ctx, entry, nodes[entry], samplers[entry], members, banks
             )
-        summary["samplers"] = {}
-        for mode in samplers:
-            sampler = BankSampler(domain, mode, bank=bank)
-            writer = MetricsWriter(run_dir / f"metrics_{mode}.jsonl")
-            try:
-                records, _ = plan_problems(
-                    planner,
-                    domain,
-                    sampler,
-                    seed,
-                    range(num_eval),
-                    EVAL_STREAM,
-                    writer,
-                    desc=f"eval {mode}",
-                    progress=bool(cfg.progress),
-                )
-            finally:
-                writer.close()
-            summary["samplers"][mode] = summarize(
-                records, sum(r["timings"]["total_s"] for r in records)
-            )
-            logger.log(
-                {"sampler": mode, **summary["samplers"][mode]}, step=len(summary["samplers"])
-            )
-        summary["wall_time_s"] = time.perf_counter() - start
-        table = results_table(summary["samplers"])
-        (run_dir / "results.md").write_text(table + "\n")
-        from tamp_ll.analysis.plots import plot_sampler_comparison
-
-        plot_sampler_comparison(
-            summary["samplers"],
-            run_dir / "samplers.png",
-            title=f"{domain.name}: K={num_train} training problems",
-        )
-        write_json_atomic(run_dir / "summary.json", summary)
-        logger.log_summary(summary)
+            logger.log({"sampler_index": step, **summary["samplers"][entry]}, step=step)
+    except KeyboardInterrupt as exc:
+        status = "interrupted"
+        summary.update(interrupted=True, wall_time_s=time.perf_counter() - start)
+        write_json_atomic(ctx.run_dir / "summary.json", summary)
+        done = len(summary["samplers"])
+        raise RunInterrupted(
+            f"interrupted while {phase} ({done} of {len(entries)} samplers evaluated); "
+            f"partial results in {ctx.run_dir}"
+        ) from exc
     finally:
-        logger.finish()
+        logger.finish(status)
+    summary["wall_time_s"] = time.perf_counter() - start
+    table = results_table(summary["samplers"], per_domain=len(members) > 1)
+    (ctx.run_dir / "results.md").write_text(table + "\n")
+    from tamp_ll.analysis.plots import plot_sampler_comparison
+
+    plot_sampler_comparison(
+        summary["samplers"],
+        ctx.run_dir / "samplers.png",
+        title=f"{domain.name}: K={summary['num_train_problems']} training problems per domain",
+    )
+    write_json_atomic(ctx.run_dir / "summary.json", summary)
     log.info("offline results on %s:\n%s", domain.name, table)
     return summary
 
 
-def _train_bank(
+def evaluate(
     cfg: DictConfig,
-    domain: Domain,
-    planner: SeSamEPlanner,
-    seed: int,
-    num_train: int,
-    max_attempts: int,
-    samplers: list[str],
-    trainer: Any,
-    run_dir: Path,
-    summary: dict[str, Any],
-) -> SamplerBank:
-    t0 = time.perf_counter()
-    dataset, stats = collect_demonstrations(
-        domain,
-        planner,
-        seed,
-        num_train,
-        max_attempts,
-        TransitionStore(run_dir / "dataset"),
-        bool(cfg.offline.include_failures),
-        bool(cfg.progress),
-    )
-    if stats["num_solved"] == 0:
-        raise ConfigError(
-            f"the uniform sampler solved none of {stats['num_attempted']} training problems"
-        )
-    collect_s = time.perf_counter() - t0
-    norms, norm_path, cached = load_or_estimate(
-        domain, seed, cfg.aux_norm.cache_dir, aux_norm_settings(cfg)
-    )
-    kinds = [SPECIALIZED, GENERIC] + ([NSRT] if NSRT in samplers else [])
-    bank = SamplerBank(
-        OmegaConf.to_container(cfg.model, resolve=True),
-        OmegaConf.to_container(cfg.nsrt, resolve=True),
-        {k: v.tolist() for k, v in norms.items()},
-        trainer,
-        seed,
-        meta={"domain": domain.name, "num_train_problems": num_train, **stats},
-    )
-    t1 = time.perf_counter()
-    controllers = {c.name: c for c in domain.controllers}
-    fitted = bank.fit(dataset, controllers, kinds)
-    fit_s = time.perf_counter() - t1
-    bank.save(run_dir / "bank.pt")
-    summary["train"] = {
-        **stats,
-        "records": dataset.counts(),
-        "models": fitted,
-        "collect_s": collect_s,
-        "fit_s": fit_s,
-        "aux_norm": {k: v.tolist() for k, v in norms.items()},
-        "aux_norm_cache": {"path": str(norm_path), "hit": cached},
-    }
-    log.info(
-        "collected %s in %.0f s; fitted %d models in %.0f s", stats, collect_s, len(fitted), fit_s
-    )
-    return bank
+    ctx: RunContext,
+    entry: str,
+    node: dict[str, Any],
+    sampler: Any,
+    members: list[tuple[str, dict[str, Any]]],
+    banks: dict[str, ModelBank],
+) -> dict[str, Any]:
+    """Plan every domain's evaluation problems with one sampler; metrics_<entry>.jsonl."""
+    learned = isinstance(sampler, LearnedSampler)
+    per_domain: dict[str, Any] = {}
+    everything: list[dict[str, Any]] = []
+    with MetricsWriter(
+        ctx.run_dir / f"metrics_{entry}.jsonl", {**ctx.identity, "sampler": entry}
+    ) as writer:
+        for name, member_node in members:
+            bank = None
+            if learned:
+                bank = banks[CROSS_DOMAIN if sampler.training_scope == "all" else name]
+            recipe = PlanRecipe(
+                domain=member_node,
+                sampler=node,
+                planner=container(cfg.planner),
+                bank_state=bank.state() if bank is not None else None,
+                torch_threads=cfg.torch_threads,
+            )
+            records: list[dict[str, Any]] = []
+
+            def keep(outcome: Any, records: list = records) -> None:
+                records.append(outcome.record)
+                writer.write(outcome.record)
+
+            plan_indices(
+                recipe,
+                ctx.seed,
+                EVAL_STREAM,
+                range(int(cfg.offline.num_eval_problems)),
+                workers=int(cfg.offline.workers),
+                on_outcome=keep,
+            )
+            per_domain[name] = summarize(records, sum(r["timings"]["total_s"] for r in records))
+            everything += records
+    result = summarize(everything, sum(r["timings"]["total_s"] for r in everything))
+    result["domains"] = per_domain
+    return result
 
 
-def results_table(per_sampler: dict[str, dict[str, Any]]) -> str:
-    """Markdown table: solve rate and samples per solved problem per sampler."""
-    lines = [
-        "| sampler | solved | solve rate | mean samples / solved | median | time / problem (s) |",
-        "|---|---|---|---|---|---|",
+def results_table(per_sampler: dict[str, dict[str, Any]], per_domain: bool = False) -> str:
+    """Markdown: samples per attempted problem (failures charged B) and solve rate per sampler."""
+    header = [
+        "| sampler | solved | samples / attempted problem | mean samples / solved "
+        "| median / solved | time / problem (s) |",
+        "|---|---:|---:|---:|---:|---:|",
     ]
 
     def count(value: float | None) -> str:
         return "-" if value is None else f"{value:,.0f}"
 
-    for mode, s in per_sampler.items():
-        lines.append(
-            f"| {mode} | {s['num_solved']}/{s['num_problems']} | {s['solve_rate']:.1%} | "
-            f"{count(s['mean_samples_per_solved'])} | {count(s['median_samples_per_solved'])} | "
-            f"{s['mean_time_per_problem_s']:.2f} |"
+    def row(name: str, s: dict[str, Any]) -> str:
+        return (
+            f"| {name} | {s['num_solved']}/{s['num_problems']} ({s['solve_rate']:.1%}) | "
+            f"{count(s['mean_samples_per_attempted'])} | {count(s['mean_samples_per_solved'])} | "
+            f"{count(s['median_samples_per_solved'])} | {s['mean_time_per_problem_s']:.3f} |"
         )
+
+    lines = header + [row(name, s) for name, s in per_sampler.items()]
+    if per_domain:
+        lines += [
+            "",
+            "Per domain:",
+            "",
+            header[0].replace("| sampler |", "| sampler | domain |"),
+            "|---|---|---:|---:|---:|---:|---:|",
+        ]
+        for name, s in per_sampler.items():
+            for domain, d in s["domains"].items():
+                lines.append(row(name, d).replace(f"| {name} |", f"| {name} | {domain} |", 1))
     return "\n".join(lines)

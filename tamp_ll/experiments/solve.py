@@ -4,75 +4,121 @@ from __future__ import annotations
 
 import logging
 import time
-from pathlib import Path
 from typing import Any
 
 from omegaconf import DictConfig
 
 from tamp_ll.core.io import write_json_atomic
+from tamp_ll.core.seeding import seed_everything
 from tamp_ll.experiments.common import (
+    ConfigError,
     MetricsWriter,
+    RunContext,
+    RunInterrupted,
     build_domain,
     build_logger,
     build_planner_config,
     build_sampler,
+    check_task_generation,
+    container,
     plan_problems,
-    positive_int,
-    seed_everything,
     summarize,
 )
+from tamp_ll.models.bank import CheckpointError
 from tamp_ll.planning.sesame import SeSamEPlanner
+from tamp_ll.samplers.base import LearnedSampler
 
 log = logging.getLogger(__name__)
 
 
-def run(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
+def make_sampler(cfg: DictConfig, domain: Any) -> Any:
+    """The configured sampler; a learned one must come with a bank checkpoint."""
+    try:
+        sampler = build_sampler(cfg.sampler, domain)
+    except CheckpointError as exc:
+        raise ConfigError(f"bad sampler config: {exc}") from exc
+    if isinstance(sampler, LearnedSampler) and sampler.bank is None:
+        raise ConfigError(
+            "this sampler needs a trained bank: sampler.checkpoint=<run dir of "
+            "experiment=offline>/bank.pt"
+        )
+    return sampler
+
+
+def validate(cfg: DictConfig) -> None:
+    """Domain, sampler (and its checkpoint) and the trainer group, before anything runs."""
+    domain = build_domain(cfg)
+    check_task_generation(domain)
+    make_sampler(cfg, domain)
+    if container(cfg.trainer).get("accelerator") not in ("cpu", "auto"):
+        raise ConfigError(
+            f"experiment=solve fits no model: trainer={cfg.trainer.accelerator} has no effect"
+        )
+
+
+def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
     """Plan `num_problems` problems; write metrics.jsonl, summary.json and plan PNGs."""
-    num_problems = positive_int(cfg, "num_problems")
     planner_config = build_planner_config(cfg)
     domain = build_domain(cfg)
-    sampler = build_sampler(cfg, domain)
-    seed = int(cfg.seed)
-    seed_everything(seed, cfg.torch_threads)
+    sampler = make_sampler(cfg, domain)
+    seed_everything(ctx.seed, cfg.torch_threads)
     planner = SeSamEPlanner(domain, planner_config)
-    logger = build_logger(cfg, run_dir)
-    writer = MetricsWriter(run_dir / "metrics.jsonl")
+    logger = build_logger(cfg, ctx.run_dir)
     start = time.perf_counter()
+    records: list[dict[str, Any]] = []
+    images: list[str] = []
+    summary: dict[str, Any] = {}
+    status = "success"
     try:
-        records, images = plan_problems(
-            planner,
-            domain,
-            sampler,
-            seed,
-            range(num_problems),
-            stream=0,
-            writer=writer,
-            logger=logger,
-            render_dir=run_dir,
-            render_plans=int(cfg.render_plans),
-            desc=f"solve {domain.name}",
-            progress=bool(cfg.progress),
-        )
-        summary = summarize(records, time.perf_counter() - start)
-        summary.update(
-            experiment="solve",
-            domain=domain.name,
-            sampler=sampler.describe(),
-            seed=seed,
-            planner=planner_config.__dict__,
-            plan_images=images,
-            skeleton_cache={"hits": planner.cache.hits, "misses": planner.cache.misses},
-        )
-        write_json_atomic(run_dir / "summary.json", summary)
-        logger.log_summary(summary)
+        with MetricsWriter(ctx.run_dir / "metrics.jsonl", ctx.identity) as writer:
+            _, images = plan_problems(
+                planner,
+                domain,
+                sampler,
+                ctx.seed,
+                range(cfg.num_problems),
+                stream=0,
+                writer=writer,
+                logger=logger,
+                render_dir=ctx.run_dir,
+                render_plans=int(cfg.render_plans),
+                desc=f"solve {domain.name}",
+                progress=bool(cfg.progress),
+                records=records,
+            )
+    except KeyboardInterrupt as exc:
+        status = "interrupted"
+        summary = _summary(cfg, ctx, domain, sampler, planner, records, images, start)
+        summary["interrupted"] = True
+        write_json_atomic(ctx.run_dir / "summary.json", summary)
+        raise RunInterrupted(
+            f"interrupted after {len(records)} of {cfg.num_problems} problems; "
+            f"partial results in {ctx.run_dir}"
+        ) from exc
     finally:
-        writer.close()
-        logger.finish()
+        logger.log_summary(summary) if summary else None
+        logger.finish(status)
+    summary = _summary(cfg, ctx, domain, sampler, planner, records, images, start)
+    write_json_atomic(ctx.run_dir / "summary.json", summary)
     log.info(
-        "solved %d/%d, %.1f samples per solved problem, %.0f samples/s",
+        "solved %d/%d, %.1f samples per attempted problem, %.0f samples/s",
         summary["num_solved"],
         summary["num_problems"],
-        summary["mean_samples_per_solved"] or float("nan"),
+        summary["mean_samples_per_attempted"] or float("nan"),
         summary["samples_per_second"] or float("nan"),
+    )
+    return summary
+
+
+def _summary(cfg, ctx, domain, sampler, planner, records, images, start) -> dict[str, Any]:  # noqa: ANN001
+    summary = summarize(records, time.perf_counter() - start)
+    summary.update(
+        experiment="solve",
+        domain=domain.name,
+        sampler=sampler.describe(),
+        planner=planner.config.__dict__,
+        plan_images=images,
+        skeleton_cache={"hits": planner.cache.hits, "misses": planner.cache.misses},
+        **ctx.identity,
     )
     return summary

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import logging
 import time
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -21,17 +20,19 @@ from tqdm import tqdm
 
 from tamp_ll.core.interfaces import Domain
 from tamp_ll.core.io import write_json_atomic
+from tamp_ll.core.seeding import problem_rngs, seed_everything
 from tamp_ll.experiments.common import (
     ConfigError,
+    RunContext,
     build_domain,
     build_trainer_settings,
+    positive_float,
     positive_int,
-    problem_rngs,
-    seed_everything,
 )
-from tamp_ll.learning.fitting import seeded_init
-from tamp_ll.samplers.diffusion import DiffusionSampler
-from tamp_ll.samplers.scaling import box_to_unit
+from tamp_ll.learning.strategies import RetrainDataModule
+from tamp_ll.models.diffusion import DiffusionModel
+from tamp_ll.models.fitting import seeded_init
+from tamp_ll.models.scaling import box_to_unit
 
 log = logging.getLogger(__name__)
 COLLECT_STREAM, EVAL_STREAM = 1, 2
@@ -71,21 +72,37 @@ def mmd_rbf(a: np.ndarray, b: np.ndarray, bandwidth: float) -> float:
     return float(np.sqrt(max(value, 0.0)))
 
 
-def run(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
-    """Collect, train the two samplers, evaluate, plot; write summary.json and the figure."""
-    vis = cfg.visualize
-    seed = int(cfg.seed)
-    seed_everything(seed, cfg.torch_threads)
+def validate(cfg: DictConfig) -> None:
+    """The domain must have a visualized step; sizes must be positive."""
     domain = build_domain(cfg)
     if not hasattr(domain, "label") or not hasattr(domain, "visualized_step"):
         raise ConfigError(
             f"domain {domain.name} has no visualized step (use domain=push or lshape)"
         )
+    for key in (
+        "num_collect_problems",
+        "samples_per_collect_problem",
+        "num_eval_problems",
+        "samples_per_eval_problem",
+        "mmd_max_points",
+        "plot_max_points",
+    ):
+        positive_int(cfg, f"visualize.{key}")
+    positive_float(cfg, "visualize.mmd_bandwidth")
+
+
+def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
+    """Collect, train the two samplers, evaluate, plot; write summary.json and the figure."""
+    vis = cfg.visualize
+    seed = ctx.seed
+    run_dir = ctx.run_dir
+    seed_everything(seed, cfg.torch_threads)
+    domain = build_domain(cfg)
     trainer = build_trainer_settings(cfg)
-    num_collect = positive_int(cfg, "visualize.num_collect_problems")
-    per_problem = positive_int(cfg, "visualize.samples_per_collect_problem")
-    num_eval = positive_int(cfg, "visualize.num_eval_problems")
-    per_eval = positive_int(cfg, "visualize.samples_per_eval_problem")
+    num_collect = int(vis.num_collect_problems)
+    per_problem = int(vis.samples_per_collect_problem)
+    num_eval = int(vis.num_eval_problems)
+    per_eval = int(vis.samples_per_eval_problem)
     start = time.perf_counter()
     data = labelled_samples(domain, seed, num_collect, per_problem, COLLECT_STREAM, cfg.progress)
     collect_s = time.perf_counter() - start
@@ -93,7 +110,7 @@ def run(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     example = domain.sample_task(problem_rngs(seed, 0, COLLECT_STREAM)[0])
     controller = domain.visualized_step(example).controller
     model_config = OmegaConf.to_container(cfg.model, resolve=True)
-    models: dict[str, DiffusionSampler] = {}
+    models: dict[str, DiffusionModel] = {}
     for label in LABELS:
         mask = data[label]
         if mask.sum() < 2:
@@ -103,7 +120,7 @@ def run(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
         model_seed = seed + LABELS.index(label)
         model = seeded_init(
             model_seed,
-            DiffusionSampler,
+            DiffusionModel,
             data["x"].shape[1],
             controller.dim,
             data["z"].shape[1],
@@ -111,14 +128,11 @@ def run(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
             list(controller.high),
             model_config,
         )
-        model.fit_data(
-            data["x"][mask],
-            data["phi"][mask],
-            data["z"][mask],
-            int(cfg.model.epochs),
-            model_seed,
-            trainer,
-        )
+        x, phi, z = data["x"][mask], data["phi"][mask], data["z"][mask]
+        model.fit_ranges(x, z)
+        tensors = model.training_tensors(x, phi, z)
+        datamodule = RetrainDataModule(tensors, None, model.config.batch_size, model_seed)
+        model.fit(datamodule, int(cfg.model.epochs), model_seed, trainer)
         models[label] = model
     fit_s = time.perf_counter() - start - collect_s
 
@@ -186,6 +200,7 @@ def run(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
         },
         "figure": figure.name,
         "timings_s": {"collect": collect_s, "fit": fit_s, "total": time.perf_counter() - start},
+        **ctx.identity,
     }
     write_json_atomic(run_dir / "summary.json", summary)
     log.info("%s: %s; distance %s", domain.name, rates, distance)
@@ -194,7 +209,7 @@ def run(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 
 def evaluate(
     domain: Domain,
-    models: dict[str, DiffusionSampler],
+    models: dict[str, DiffusionModel],
     seed: int,
     num_problems: int,
     per_problem: int,

@@ -1,4 +1,4 @@
-"""Per-controller aux normalization n_d, estimated by simulation (DESIGN.md §6).
+"""Per-controller aux normalization n_d, estimated by simulation (docs/architecture.md).
 
 States come from uniform-sampler planning on fresh problems (the states at which each
 controller is actually called); each gets uniform params, and n_d is the RMS difference of
@@ -7,21 +7,24 @@ the aux signals between random pairs.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import logging
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from tamp_ll.core.interfaces import Domain
 from tamp_ll.core.io import write_json_atomic
+from tamp_ll.core.keys import generic_key
 from tamp_ll.planning.sesame import PlannerConfig, SeSamEPlanner
-from tamp_ll.samplers.uniform import UniformSampler
+from tamp_ll.samplers.base import make_base_sampler
 
 log = logging.getLogger(__name__)
 MIN_NORM = 1e-6  # a constant signal would otherwise divide by zero
-ESTIMATOR_VERSION = 2  # part of the cache key: bump when the estimate changes
+ESTIMATOR_VERSION = 3  # part of the cache key: bump when the estimate changes
 
 
 @dataclass(frozen=True)
@@ -34,6 +37,11 @@ class AuxNormSettings:
     num_pairs: int = 20_000
     max_samples_total: int = 2_000
 
+    def __post_init__(self) -> None:
+        for name, value in asdict(self).items():
+            if not isinstance(value, int) or isinstance(value, bool) or value <= 0:
+                raise ValueError(f"aux_norm.{name} must be a positive integer, got {value!r}")
+
 
 def domain_set_key(domain: Domain) -> str:
     """Name of the set of domains the estimate covers (a suite lists its members)."""
@@ -41,19 +49,36 @@ def domain_set_key(domain: Domain) -> str:
     return "+".join(sorted(members)) if members else domain.name
 
 
+def config_key(domain: Domain, domain_config: dict[str, Any]) -> str:
+    """Cache key of a domain: its name(s) and a hash of its resolved config."""
+    digest = hashlib.sha256(json.dumps(domain_config, sort_keys=True).encode()).hexdigest()
+    return f"{domain_set_key(domain)}-{digest[:10]}"
+
+
 def estimate_aux_norm(
     domain: Domain, seed: int, settings: AuxNormSettings = AuxNormSettings()
 ) -> dict[str, np.ndarray]:
-    """n_d per controller: RMS of z_i - z_j over random pairs of (state, uniform params)."""
+    """n_d per controller key: RMS of z_i - z_j over random pairs of (state, uniform params).
+
+    States come from planning with the base sampler (uniform, or hand-crafted where the
+    domain has one), so they are the states each controller is really called in.
+    """
     rng = np.random.default_rng([seed, 7])
-    planner = SeSamEPlanner(domain, PlannerConfig(max_samples_total=settings.max_samples_total))
+    per_step = min(100, settings.max_samples_total)
+    planner = SeSamEPlanner(
+        domain,
+        PlannerConfig(max_samples_total=settings.max_samples_total, max_samples_per_step=per_step),
+    )
+    sampler = make_base_sampler(domain)
     signals: dict[str, list[np.ndarray]] = {}
     for index in range(settings.num_problems):
         task = domain.sample_task(np.random.default_rng([seed, 7, index]))
-        result = planner.solve(task, UniformSampler(), np.random.default_rng([seed, 8, index]))
+        result = planner.solve(task, sampler, np.random.default_rng([seed, 8, index]))
         by_controller: dict[str, list[int]] = {}
         for i, attempt in enumerate(result.attempts):
-            by_controller.setdefault(attempt.ground_op.controller.name, []).append(i)
+            if attempt.ground_op.controller.dim == 0:
+                continue  # abstract-only operators have no parameters to learn
+            by_controller.setdefault(generic_key(domain, attempt.ground_op), []).append(i)
         # Stratified per controller, so late-skeleton controllers (Place) get states too.
         for indices in by_controller.values():
             size = min(settings.states_per_problem, len(indices))
@@ -63,7 +88,7 @@ def estimate_aux_norm(
                 for _ in range(settings.params_per_state):
                     params = rng.uniform(controller.low_array, controller.high_array)
                     z = domain.aux_signals(state, op, params)
-                    signals.setdefault(controller.name, []).append(z)
+                    signals.setdefault(generic_key(domain, op), []).append(z)
     norms = {}
     for name, rows in sorted(signals.items()):
         z = np.stack(rows)
@@ -73,20 +98,26 @@ def estimate_aux_norm(
     return norms
 
 
-def cache_path(cache_dir: str | Path, domain: Domain, seed: int, settings: AuxNormSettings) -> Path:
-    """Where the estimate for (domain set, seed, settings) is cached."""
+def cache_path(
+    cache_dir: str | Path, domain_key: str, seed: int, settings: AuxNormSettings
+) -> Path:
+    """Where the estimate for (resolved domain config, seed, settings) is cached."""
     tag = (
         f"v{ESTIMATOR_VERSION}-p{settings.num_problems}s{settings.states_per_problem}"
         f"q{settings.params_per_state}n{settings.num_pairs}b{settings.max_samples_total}"
     )
-    return Path(cache_dir) / f"aux_norm-{domain_set_key(domain)}-seed{seed}-{tag}.json"
+    return Path(cache_dir) / f"aux_norm-{domain_key}-seed{seed}-{tag}.json"
 
 
 def load_or_estimate(
-    domain: Domain, seed: int, cache_dir: str | Path, settings: AuxNormSettings = AuxNormSettings()
+    domain: Domain,
+    seed: int,
+    cache_dir: str | Path,
+    settings: AuxNormSettings,
+    domain_key: str,
 ) -> tuple[dict[str, np.ndarray], Path, bool]:
     """(norms, cache file, whether it came from the cache)."""
-    path = cache_path(cache_dir, domain, seed, settings)
+    path = cache_path(cache_dir, domain_key, seed, settings)
     if path.exists():
         try:
             data = json.loads(path.read_text())
@@ -98,6 +129,7 @@ def load_or_estimate(
         path,
         {
             "domain_set": domain_set_key(domain),
+            "domain_key": domain_key,
             "seed": seed,
             "settings": settings.__dict__,
             "norms": {k: v.tolist() for k, v in norms.items()},

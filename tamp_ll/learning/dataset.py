@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +11,10 @@ import numpy as np
 from tamp_ll.core.io import atomic_path
 from tamp_ll.learning.records import TransitionRecord
 
-FIELDS = ("x", "phi", "z", "valid", "success", "domain")
+FIELDS = ("x", "phi", "z", "valid", "success", "partial", "domain", "problem")
+# Boolean filters of `select`: stored flags, plus derived ones.
+FILTERS = ("all", "valid", "success", "partial", "positive", "failed")
+INDEX_VERSION = 2
 
 
 class DatasetError(ValueError):
@@ -24,6 +27,7 @@ class TransitionDataset:
     def __init__(self) -> None:
         self._data: dict[str, dict[str, np.ndarray]] = {}
         self.controller_of: dict[str, str] = {}
+        self.feature_names: dict[str, tuple[str, ...]] = {}  # per controller key
 
     # ----- building -------------------------------------------------------------------
     def add(self, records: Iterable[TransitionRecord]) -> None:
@@ -33,17 +37,32 @@ class TransitionDataset:
             grouped.setdefault(r.operator_key, []).append(r)
         for key, group in grouped.items():
             controller = group[0].controller
-            if self.controller_of.setdefault(key, controller) != controller:
-                raise DatasetError(f"{key} recorded under two controllers")
+            self._claim(key, controller, group[0].feature_names)
             new = {
                 "x": np.stack([r.x for r in group]).astype(float),
-                "phi": np.stack([r.phi for r in group]).astype(float),
+                "phi": np.stack([r.phi for r in group]).astype(float).reshape(len(group), -1),
                 "z": np.stack([r.z for r in group]).astype(float),
                 "valid": np.array([r.valid for r in group], dtype=bool),
                 "success": np.array([r.success for r in group], dtype=bool),
+                "partial": np.array([r.partial for r in group], dtype=bool),
                 "domain": np.array([r.domain for r in group], dtype=str),
+                "problem": np.array([r.problem for r in group], dtype=np.int64),
             }
             self._merge(key, new)
+
+    def _claim(self, key: str, controller: str, names: tuple[str, ...]) -> None:
+        """Record key -> controller and the controller's feature schema; conflicts are errors."""
+        if self.controller_of.setdefault(key, controller) != controller:
+            raise DatasetError(f"{key} recorded under two controllers")
+        if not names:
+            return
+        known = self.feature_names.setdefault(controller, tuple(names))
+        if known != tuple(names):
+            raise DatasetError(
+                f"controller {controller}: features of {key} are {len(names)} wide "
+                f"({', '.join(names[:3])}, ...), but earlier data of this controller has "
+                f"{len(known)} ({', '.join(known[:3])}, ...); generic models cannot pool them"
+            )
 
     def _merge(self, key: str, new: dict[str, np.ndarray]) -> None:
         old = self._data.get(key)
@@ -61,8 +80,7 @@ class TransitionDataset:
         """Append another dataset's records."""
         for key, arrays in other._data.items():
             controller = other.controller_of[key]
-            if self.controller_of.setdefault(key, controller) != controller:
-                raise DatasetError(f"{key} recorded under two controllers")
+            self._claim(key, controller, other.feature_names.get(controller, ()))
             self._merge(key, arrays)
 
     # ----- queries --------------------------------------------------------------------
@@ -81,8 +99,8 @@ class TransitionDataset:
         return [k for k in self.keys if self.controller_of[k] == controller]
 
     def select(self, key: str, field: str = "success") -> dict[str, np.ndarray]:
-        """Arrays of one specialized key, filtered by a boolean field (`success`, `valid`, or
-        `failed` for the invalid samples, or `all`)."""
+        """Arrays of one specialized key, filtered by one of FILTERS (`positive` = success or
+        partial, `failed` = the invalid samples)."""
         arrays = self._data.get(key)
         if arrays is None:
             raise KeyError(key)
@@ -97,10 +115,14 @@ class TransitionDataset:
 
     @staticmethod
     def _mask(arrays: dict[str, np.ndarray], field: str) -> np.ndarray:
+        if field not in FILTERS:
+            raise ValueError(f"unknown record filter '{field}' (choose from: {', '.join(FILTERS)})")
         if field == "all":
             return np.ones(len(arrays["valid"]), dtype=bool)
         if field == "failed":
             return ~arrays["valid"]
+        if field == "positive":
+            return arrays["success"] | arrays["partial"]
         return arrays[field]
 
     def count(self, key: str, field: str = "success") -> int:
@@ -109,11 +131,38 @@ class TransitionDataset:
         return 0 if arrays is None else int(self._mask(arrays, field).sum())
 
     def counts(self) -> dict[str, dict[str, int]]:
-        """Per key: all, valid, success and failed record counts."""
-        return {
-            k: {f: self.count(k, f) for f in ("all", "valid", "success", "failed")}
-            for k in self.keys
-        }
+        """Per key: record counts for every filter."""
+        return {k: {f: self.count(k, f) for f in FILTERS} for k in self.keys}
+
+    def filtered(self, field: str) -> TransitionDataset:
+        """A dataset holding only the records that pass a filter."""
+        out = TransitionDataset()
+        out.controller_of = dict(self.controller_of)
+        out.feature_names = dict(self.feature_names)
+        for key, arrays in self._data.items():
+            mask = self._mask(arrays, field)
+            out._data[key] = {f: v[mask] for f, v in arrays.items()}
+        return out
+
+    def domain_subset(self, domain: str) -> TransitionDataset:
+        """A dataset holding only one domain's records (keys without any are dropped)."""
+        return self._subset(lambda arrays: arrays["domain"] == domain)
+
+    def problems_below(self, limit: int) -> TransitionDataset:
+        """A dataset holding the records of problems with index < `limit`."""
+        return self._subset(lambda arrays: arrays["problem"] < limit)
+
+    def _subset(self, rows: Callable[[dict[str, np.ndarray]], np.ndarray]) -> TransitionDataset:
+        out = TransitionDataset()
+        for key, arrays in self._data.items():
+            mask = rows(arrays)
+            if mask.any():
+                out._data[key] = {f: v[mask] for f, v in arrays.items()}
+                out.controller_of[key] = self.controller_of[key]
+                controller = self.controller_of[key]
+                if controller in self.feature_names:
+                    out.feature_names[controller] = self.feature_names[controller]
+        return out
 
     def __len__(self) -> int:
         return sum(len(a["valid"]) for a in self._data.values())
@@ -121,7 +170,12 @@ class TransitionDataset:
     # ----- files ----------------------------------------------------------------------
     def to_arrays(self) -> dict[str, np.ndarray]:
         """Flat npz-ready arrays plus a JSON index."""
-        index = {"keys": self.keys, "controller_of": self.controller_of, "version": 1}
+        index = {
+            "keys": self.keys,
+            "controller_of": self.controller_of,
+            "feature_names": {k: list(v) for k, v in self.feature_names.items()},
+            "version": INDEX_VERSION,
+        }
         arrays = {"index": np.array(json.dumps(index))}
         for i, key in enumerate(self.keys):
             for f in FIELDS:
@@ -142,12 +196,21 @@ class TransitionDataset:
         try:
             with np.load(path, allow_pickle=False) as data:
                 index = json.loads(str(data["index"]))
+                if index.get("version") != INDEX_VERSION:
+                    raise DatasetError(
+                        f"dataset file {path} has format version {index.get('version')}, "
+                        f"expected {INDEX_VERSION}"
+                    )
                 dataset = cls()
                 for i, key in enumerate(index["keys"]):
                     dataset._data[key] = {f: data[f"k{i}_{f}"] for f in FIELDS}
                     dataset.controller_of[key] = index["controller_of"][key]
-        except (OSError, ValueError, KeyError, json.JSONDecodeError) as exc:
-            raise DatasetError(f"corrupt dataset file {path}: {exc}") from exc
+                dataset.feature_names = {k: tuple(v) for k, v in index["feature_names"].items()}
+        except DatasetError:
+            raise
+        except (OSError, ValueError, KeyError, EOFError, json.JSONDecodeError) as exc:
+            first = (str(exc).splitlines() or [type(exc).__name__])[0]
+            raise DatasetError(f"corrupt dataset file {path}: {first}") from exc
         return dataset
 
 

@@ -27,13 +27,37 @@ def test_records_label_valid_success_and_failed_samples():
     records = records_from_result(domain, task, result)
     assert [r.valid for r in records] == [True, False, False, False, True, False, True]
     assert [r.success for r in records] == [False, False, False, False, True, False, True]
+    assert not any(r.partial for r in records)
     assert {r.operator_key for r in records} == {"Fill[slot]"} and records[0].controller == "Fill"
+    assert records[0].feature_names == ("arg0.value", "arg0.blocked")
     np.testing.assert_array_equal(records[1].x, [0.0, 0.0])  # s1 (value, blocked) before filling
     np.testing.assert_array_equal(records[1].z, [FAIL])
-    assert len(records_from_result(domain, task, result, include_failures=False)) == 3
+    # Without failures only the plan's steps are kept.
+    assert [r.success for r in records_from_result(domain, task, result, False)] == [True, True]
+    # At most 2 of the 5 other calls, chosen at random, plus both plan steps.
+    some = records_from_result(domain, task, result, True, 2, np.random.default_rng(0))
+    assert len(some) == 4 and sum(r.success for r in some) == 2
 
 
-def record(key, controller, value, success=True, valid=True, dims=2):
+def test_unsolved_problem_keeps_its_longest_partial_plan():
+    domain = ToyDomain(3)
+    planner = SeSamEPlanner(
+        domain,
+        PlannerConfig(max_samples_total=12, max_samples_per_step=3),
+        backend=InOrderPlanner(3),
+    )
+    task = domain.sample_task(np.random.default_rng(0))
+    # s0 passes at once, s1 on its second try, s2 never: the search ends at B = 12.
+    sampler = ScriptedSampler({"s0": [PASS], "s1": [FAIL, PASS], "s2": [FAIL]})
+    result = planner.solve(task, sampler, np.random.default_rng(0))
+    assert not result.solved and result.num_samples == 12
+    records = records_from_result(domain, task, result, problem=7)
+    partial = [r for r in records if r.partial]
+    assert [float(r.phi[0]) for r in partial] == [PASS, PASS]  # s0 then s1: two steps deep
+    assert not any(r.success for r in records) and {r.problem for r in records} == {7}
+
+
+def record(key, controller, value, success=True, valid=True, dims=2, names=()):
     return TransitionRecord(
         "toy",
         controller,
@@ -43,7 +67,15 @@ def record(key, controller, value, success=True, valid=True, dims=2):
         np.array([value, -value]),
         valid,
         success,
+        feature_names=names,
     )
+
+
+def test_pooling_features_of_another_width_is_a_clear_error():
+    data = TransitionDataset()
+    data.add([record("Pick[a]", "Pick", 1.0, names=("a", "b"))])
+    with pytest.raises(DatasetError, match="cannot pool them"):
+        data.add([record("Pick[b]", "Pick", 1.0, dims=3, names=("a", "b", "c"))])
 
 
 def test_dataset_groups_keys_and_pools_generic_views():
@@ -61,7 +93,14 @@ def test_dataset_groups_keys_and_pools_generic_views():
     assert data.count("Pick[b]") == 1 and data.count("Pick[b]", "failed") == 1
     pooled = data.select_generic("Pick")
     np.testing.assert_array_equal(pooled["phi"][:, 0], [1.0, 2.0])
-    assert data.counts()["Pick[b]"] == {"all": 2, "valid": 1, "success": 1, "failed": 1}
+    assert data.counts()["Pick[b]"] == {
+        "all": 2,
+        "valid": 1,
+        "success": 1,
+        "partial": 0,
+        "positive": 1,
+        "failed": 1,
+    }
     with pytest.raises(DatasetError, match="columns"):
         data.add([record("Pick[a]", "Pick", 1.0, dims=5)])
 

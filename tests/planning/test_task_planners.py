@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from tamp_ll.domains.planar.books import BooksDomain
+from tamp_ll.experiments.common import load_domain
 from tamp_ll.planning import PlannerConfig, SeSamEPlanner
 from tamp_ll.planning.pddl import domain_pddl, problem_pddl
 from tamp_ll.planning.task_planners import (
@@ -16,7 +16,7 @@ from tamp_ll.planning.task_planners import (
 
 @pytest.fixture(scope="module")
 def books_task():
-    domain = BooksDomain()
+    domain = load_domain("books")
     return domain, domain.sample_task(np.random.default_rng(3))
 
 

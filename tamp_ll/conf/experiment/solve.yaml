@@ -1,3 +1,4 @@
 # @package _global_
-# Plan fresh problems with a fixed sampler; writes metrics.jsonl, summary.json, plan PNGs.
-runner: tamp_ll.experiments.solve.run
+# Plan `num_problems` fresh problems with a fixed sampler; writes metrics.jsonl, summary.json
+# and plan PNGs.
+runner: tamp_ll.experiments.solve

@@ -1,3 +1,2 @@
-# Also a metrics.csv in the run directory.
-_target_: tamp_ll.experiments.loggers.CsvLogger
-filename: metrics.csv
+# Also metrics.csv in the run directory (Lightning's CSVLogger; columns grow with new keys).
+_target_: tamp_ll.experiments.loggers.csv_logger

@@ -1,2 +1,2 @@
 # metrics.jsonl and summary.json only.
-_target_: tamp_ll.experiments.loggers.NullLogger
+_target_: tamp_ll.experiments.loggers.no_logger

@@ -1,7 +1,7 @@
-# A wandb run written under the run directory; offline unless you set logger.mode=online.
-_target_: tamp_ll.experiments.loggers.WandbLogger
+# A wandb run under <run dir>/wandb (Lightning's WandbLogger); offline unless logger.mode=online.
+_target_: tamp_ll.experiments.loggers.wandb_logger
 project: tamp_ll
-mode: offline
+mode: offline     # offline | online | disabled
 name: null
 group: null
 tags: []

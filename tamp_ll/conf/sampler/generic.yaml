@@ -1,6 +1,8 @@
-# Generic diffusion sampler per controller, pooled over types and domains.
-# Needs a trained bank: sampler.checkpoint=<run dir of experiment=offline>/bank.pt
-_target_: tamp_ll.samplers.bank.BankSampler
-mode: generic
+# A diffusion model per controller (Pick), pooled over types; the base sampler until trained.
+# experiment=solve needs a trained bank: sampler.checkpoint=<run dir of experiment=offline>/bank.pt
+_target_: tamp_ll.samplers.learned.DiffusionSampler
+pooling: generic
 checkpoint: null
+base_sampler: auto           # auto (hand-crafted where the domain has one, else uniform) | uniform | handcrafted
 candidate_batch_size: null   # null: model.candidate_batch_size of the bank
+training_scope: domain       # offline study: trained on the evaluated domain's data

@@ -1,6 +1,9 @@
-# Mixture of specialized, generic and uniform, weighted by aux-head reliability.
-# Needs a trained bank: sampler.checkpoint=<run dir of experiment=offline>/bank.pt
-_target_: tamp_ll.samplers.bank.BankSampler
-mode: mixture
+# Specialized + generic + base sampler, one chosen per call by `weighting` (default: the
+# paper's inverse normalized aux error). Choose another with sampler/weighting=<name>.
+defaults:
+  - weighting: geometric
+_target_: tamp_ll.samplers.mixture.MixtureSampler
 checkpoint: null
+base_sampler: auto           # auto (hand-crafted where the domain has one, else uniform) | uniform | handcrafted
 candidate_batch_size: null   # null: model.candidate_batch_size of the bank
+training_scope: domain       # offline study: trained on the evaluated domain's data

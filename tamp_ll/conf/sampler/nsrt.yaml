@@ -1,6 +1,6 @@
-# NSRT baseline: Gaussian regressor + classifier, by rejection (uniform where none is trained).
-# Needs a trained bank: sampler.checkpoint=<run dir of experiment=offline>/bank.pt
-_target_: tamp_ll.samplers.bank.BankSampler
-mode: nsrt
+# NSRT baseline (Chitnis et al. 2022): Gaussian regressor + rejection classifier per typed
+# operator; the base sampler where none is trained. Hyperparameters: the nsrt group.
+_target_: tamp_ll.samplers.learned.NSRTSampler
 checkpoint: null
-candidate_batch_size: null   # null: model.candidate_batch_size of the bank
+base_sampler: auto
+training_scope: domain

@@ -1,6 +1,8 @@
-# Specialized diffusion sampler per typed operator (uniform where none is trained).
-# Needs a trained bank: sampler.checkpoint=<run dir of experiment=offline>/bank.pt
-_target_: tamp_ll.samplers.bank.BankSampler
-mode: specialized
+# A diffusion model per typed operator (Pick[book]); the base sampler where none is trained.
+# experiment=solve needs a trained bank: sampler.checkpoint=<run dir of experiment=offline>/bank.pt
+_target_: tamp_ll.samplers.learned.DiffusionSampler
+pooling: specialized
 checkpoint: null
+base_sampler: auto           # auto (hand-crafted where the domain has one, else uniform) | uniform | handcrafted
 candidate_batch_size: null   # null: model.candidate_batch_size of the bank
+training_scope: domain       # offline study: trained on the evaluated domain's data

@@ -1,4 +1,5 @@
 # Fit models on one CUDA GPU (fails with a clear message where CUDA is missing).
+defaults:
+  - cpu
+  - _self_
 accelerator: gpu
-devices: 1
-precision: 32-true

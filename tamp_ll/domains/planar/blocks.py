@@ -20,13 +20,13 @@ class BlocksDomain(ContainerDomain):
 
     def __init__(
         self,
-        num_objects: Sequence[int] = (9, 10),
-        object_size: Sequence[float] = (0.25, 0.5),
-        container_size: Sequence[float] = (4.0, 6.0),
-        object_gap: float = 0.5,
-        container_wall_gap: float = 0.0,
-        num_obstacles: int = 0,
-        obstacle_size: Sequence[float] = (0.5, 1.5),
+        num_objects: Sequence[int],
+        object_size: Sequence[float],
+        container_size: Sequence[float],
+        object_gap: float,
+        container_wall_gap: float,
+        num_obstacles: int,
+        obstacle_size: Sequence[float],
     ) -> None:
         """Blocks and bin are squares: `object_size` and `container_size` are their sides."""
         super().__init__(

@@ -14,6 +14,7 @@ from tamp_ll.domains.planar.world import (
     RECT_FEATURES,
     YAW,
     ContainerDomain,
+    as_size,
     rect_pose,
 )
 
@@ -39,16 +40,16 @@ class BoxesDomain(ContainerDomain):
 
     def __init__(
         self,
-        num_objects: Sequence[int] = (4, 5),
-        object_width: Sequence[float] = (0.5, 1.0),
-        object_length: Sequence[float] = (1.0, 1.5),
-        container_width: Sequence[float] = (4.0, 5.0),
-        container_length: Sequence[float] = (11.0, 13.0),
-        pocket_length: float = POCKET_LENGTH,
-        object_gap: float = 0.5,
-        container_wall_gap: float = 2.0,
-        num_obstacles: int = 0,
-        obstacle_size: Sequence[float] = (0.5, 1.5),
+        num_objects: Sequence[int],
+        object_width: Sequence[float],
+        object_length: Sequence[float],
+        container_width: Sequence[float],
+        container_length: Sequence[float],
+        pocket_length: float,
+        object_gap: float,
+        container_wall_gap: float,
+        num_obstacles: int,
+        obstacle_size: Sequence[float],
     ) -> None:
         super().__init__(
             num_objects,
@@ -61,7 +62,7 @@ class BoxesDomain(ContainerDomain):
             num_obstacles,
             obstacle_size,
         )
-        self.pocket_length = float(pocket_length)
+        self.pocket_length = as_size(pocket_length, "pocket_length")
 
     def pockets(self, tray_vec: np.ndarray) -> list[tuple[np.ndarray, float, float]]:
         """(centre in the tray's frame, width, length) of each pocket."""

@@ -18,6 +18,7 @@ from tamp_ll.domains.planar.world import (
     ContainerDomain,
     L,
     W,
+    as_size,
 )
 
 CUP = Type("cup", RECT_FEATURES, MOVABLE)
@@ -56,16 +57,16 @@ class CupsDomain(ContainerDomain):
 
     def __init__(
         self,
-        num_objects: Sequence[int] = (4, 5),
-        object_size: Sequence[float] = (0.5, 1.0),
-        container_width: Sequence[float] = (2.0, 5.0),
-        container_length: Sequence[float] = (5.0, 10.0),
-        handle_band: float = HANDLE_BAND,
-        max_hold_angle: float = MAX_HOLD_ANGLE,
-        handle_clearance: float = HANDLE_CLEARANCE,
-        object_gap: float = 0.5,
-        num_obstacles: int = 0,
-        obstacle_size: Sequence[float] = (0.5, 1.5),
+        num_objects: Sequence[int],
+        object_size: Sequence[float],
+        container_width: Sequence[float],
+        container_length: Sequence[float],
+        handle_band: float,
+        max_hold_angle: float,
+        handle_clearance: float,
+        object_gap: float,
+        num_obstacles: int,
+        obstacle_size: Sequence[float],
     ) -> None:
         """Cups are squares of side `object_size`."""
         super().__init__(
@@ -75,12 +76,13 @@ class CupsDomain(ContainerDomain):
             container_width,
             container_length,
             object_gap,
+            container_wall_gap=0.0,  # the cupboard stands flush with a wall (place_container)
             num_obstacles=num_obstacles,
             obstacle_size=obstacle_size,
         )
-        self.handle_band = float(handle_band)
-        self.max_hold_angle = float(max_hold_angle)
-        self.handle_clearance = float(handle_clearance)
+        self.handle_band = as_size(handle_band, "handle_band")
+        self.max_hold_angle = as_size(max_hold_angle, "max_hold_angle")
+        self.handle_clearance = as_size(handle_clearance, "handle_clearance")
 
     def pick_allowed(self, state: State, obj: Object, tip_local: np.ndarray, theta: float) -> bool:
         """Across the handle edge, tip within the handle band, small holding angle."""

@@ -128,25 +128,26 @@ class LShapeDomain(PlanarDomain):
     """A block, then a bar, into an L-shaped container by choosing each one's position."""
 
     name = "lshape"
+    sampler_namespace = "lshape"
     object_types = (LSHAPE_BLOCK, LSHAPE_BAR)
     container_types = (LSHAPE_CONTAINER,)
 
     def __init__(
         self,
-        container_width: Sequence[float] = (5.0, 6.0),
-        container_length: Sequence[float] = (7.0, 7.5),
-        thickness: Sequence[float] = (1.4, 1.6),
-        block_size: Sequence[float] = (0.9, 1.1),
-        bar_width: Sequence[float] = (0.7, 0.9),
-        bar_length: Sequence[float] = (4.5, 5.0),
+        container_width: Sequence[float],
+        container_length: Sequence[float],
+        thickness: Sequence[float],
+        block_size: Sequence[float],
+        bar_width: Sequence[float],
+        bar_length: Sequence[float],
     ) -> None:
         super().__init__()
-        self.container_width = as_range(container_width)
-        self.container_length = as_range(container_length)
-        self.thickness = as_range(thickness)
-        self.block_size = as_range(block_size)
-        self.bar_width = as_range(bar_width)
-        self.bar_length = as_range(bar_length)
+        self.container_width = as_range(container_width, "container_width")
+        self.container_length = as_range(container_length, "container_length")
+        self.thickness = as_range(thickness, "thickness")
+        self.block_size = as_range(block_size, "block_size")
+        self.bar_width = as_range(bar_width, "bar_width")
+        self.bar_length = as_range(bar_length, "bar_length")
         if self.bar_width.high >= self.thickness.low or self.bar_length.low <= self.thickness.high:
             raise ValueError("lshape: the bar must fit the long arm and not the short one")
 

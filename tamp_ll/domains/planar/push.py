@@ -42,6 +42,7 @@ from tamp_ll.domains.planar.world import (
     CollisionWorld,
     PlanarDomain,
     as_range,
+    as_size,
     corners_of,
     rect_pose,
 )
@@ -107,22 +108,25 @@ class PushDomain(PlanarDomain):
     """One block, one goal region above it; skeleton NavigateTo(block), Push(block, goal)."""
 
     name = "push"
+    sampler_namespace = "push"  # its NavigateTo means something else than in the suite
     object_types = (PUSH_BLOCK,)
 
     def __init__(
         self,
-        block_size: Sequence[float] = (0.8, 1.2),
-        block_x: Sequence[float] = (6.0, 14.0),
-        block_y: Sequence[float] = (6.0, 8.0),
-        goal_size: Sequence[float] = (4.0, 3.0),
-        goal_offset: float = 4.5,
+        block_size: Sequence[float],
+        block_x: Sequence[float],
+        block_y: Sequence[float],
+        goal_size: Sequence[float],
+        goal_offset: float,
     ) -> None:
         super().__init__()
-        self.block_size = as_range(block_size)
-        self.block_x = as_range(block_x)
-        self.block_y = as_range(block_y)
-        self.goal_size = (float(goal_size[0]), float(goal_size[1]))
-        self.goal_offset = float(goal_offset)
+        self.block_size = as_range(block_size, "block_size")
+        self.block_x = as_range(block_x, "block_x")
+        self.block_y = as_range(block_y, "block_y")
+        if len(goal_size) != 2:
+            raise ValueError(f"goal_size must be [width, length], got {list(goal_size)}")
+        self.goal_size = (as_size(goal_size[0], "goal_size"), as_size(goal_size[1], "goal_size"))
+        self.goal_offset = as_size(goal_offset, "goal_offset")
 
     # ----- symbolic model -------------------------------------------------------------
     @property

@@ -20,15 +20,15 @@ class SticksDomain(ContainerDomain):
 
     def __init__(
         self,
-        num_objects: Sequence[int] = (2, 3),
-        object_width: Sequence[float] = (0.5, 0.6),
-        object_length: Sequence[float] = (5.0, 5.5),
-        container_width: Sequence[float] = (4.0, 5.0),
-        container_length: Sequence[float] = (9.0, 10.0),
-        object_gap: float = 1.0,
-        container_wall_gap: float = 3.0,
-        num_obstacles: int = 0,
-        obstacle_size: Sequence[float] = (0.5, 1.5),
+        num_objects: Sequence[int],
+        object_width: Sequence[float],
+        object_length: Sequence[float],
+        container_width: Sequence[float],
+        container_length: Sequence[float],
+        object_gap: float,
+        container_wall_gap: float,
+        num_obstacles: int,
+        obstacle_size: Sequence[float],
     ) -> None:
         super().__init__(
             num_objects,

@@ -7,20 +7,9 @@ from collections.abc import Mapping
 import numpy as np
 
 from tamp_ll.core.structs import Object, State, Task, Type
-from tamp_ll.domains.planar.blocks import BlocksDomain
-from tamp_ll.domains.planar.books import BooksDomain
-from tamp_ll.domains.planar.boxes import BoxesDomain
-from tamp_ll.domains.planar.cups import CupsDomain
-from tamp_ll.domains.planar.sticks import SticksDomain
 from tamp_ll.domains.planar.world import PlanarDomain
 
 MIXED = "mixed"  # `active` value: a uniformly random member per problem
-
-
-def default_members() -> dict[str, PlanarDomain]:
-    """The five planar domains with their default (calibrated) settings."""
-    members = (BooksDomain(), CupsDomain(), BoxesDomain(), SticksDomain(), BlocksDomain())
-    return {m.name: m for m in members}
 
 
 class PlanarSuite(PlanarDomain):
@@ -28,11 +17,10 @@ class PlanarSuite(PlanarDomain):
 
     name = "suite_2d"
 
-    def __init__(
-        self, members: Mapping[str, PlanarDomain] | None = None, active: str = MIXED
-    ) -> None:
+    def __init__(self, members: Mapping[str, PlanarDomain], active: str) -> None:
+        """`members` come from their calibrated configs (conf/domain/suite_2d.yaml)."""
         super().__init__()
-        members = default_members() if members is None else dict(members)
+        members = dict(members)
         if not members:
             raise ValueError("suite_2d needs at least one member domain")
         self.members: dict[str, PlanarDomain] = {}

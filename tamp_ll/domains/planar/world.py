@@ -36,7 +36,8 @@ from tamp_ll.domains.planar import geometry as geo
 ROBOT_FEATURES = ("x", "y", "yaw", "hand_empty", "extension")
 RECT_FEATURES = ("x", "y", "w", "l", "yaw", "held")
 X, Y, W, L, YAW, HELD = range(6)
-PAYLOAD_DIM = 5  # see PlanarDomain.payload_features
+PAYLOAD_NAMES = ("x", "y", "yaw", "w", "l")  # see PlanarDomain.payload_features
+PAYLOAD_DIM = len(PAYLOAD_NAMES)
 HAND_EMPTY_IDX, EXTENSION_IDX = 3, 4
 
 ROBOT_TYPE = Type("robot", ROBOT_FEATURES)
@@ -120,6 +121,9 @@ COLLISION_TOL = 1e-6
 # `against_wall` leaves this hair of a gap so rounding never puts a corner outside the room.
 WALL_FLUSH_GAP = 1e-9
 SCATTER_TRIES = 50  # layouts tried per object when its approach zone is blocked
+TASK_GENERATION_TRIES = 200  # random layouts tried per problem before giving up
+MAX_CLUTTER_FRACTION = 0.25  # obstacles may cover at most this share of the room
+NO_CLUTTER_SIZE = (1.0, 1.0)  # obstacle size of domains without a clutter option
 
 
 def rect_pose(vec: np.ndarray) -> tuple[float, float, float, float, float]:
@@ -213,12 +217,36 @@ class Range:
         return float(rng.uniform(self.low, self.high))
 
 
-def as_count_range(value: Sequence[int]) -> tuple[int, int]:
-    """Accept [low, high] object counts from configs (both inclusive)."""
-    low, high = (int(v) for v in value)
+def _is_int(value: object) -> bool:
+    return isinstance(value, int | np.integer) and not isinstance(value, bool)
+
+
+def as_count(value: object, name: str, minimum: int = 0) -> int:
+    """An integer setting from a config (no silent rounding of 4.7 or true)."""
+    if not _is_int(value) or int(value) < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return int(value)
+
+
+def as_count_range(value: Sequence[int], name: str = "num_objects") -> tuple[int, int]:
+    """Accept [low, high] object counts from configs (both inclusive, integers)."""
+    values = list(value)
+    if len(values) != 2 or not all(_is_int(v) for v in values):
+        raise ValueError(f"{name} must be two integers [low, high], got {values}")
+    low, high = (int(v) for v in values)
     if not 1 <= low <= high:
-        raise ValueError(f"object count range [{low}, {high}] needs 1 <= low <= high")
+        raise ValueError(f"{name}: object count range [{low}, {high}] needs 1 <= low <= high")
     return low, high
+
+
+def as_size(value: object, name: str) -> float:
+    """A positive finite length from a config."""
+    if isinstance(value, bool) or not isinstance(value, int | float | np.floating):
+        raise ValueError(f"{name} must be a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value) or value < 0:
+        raise ValueError(f"{name} must be a finite number >= 0, got {value}")
+    return value
 
 
 def sample_count(rng: np.random.Generator, counts: tuple[int, int]) -> int:
@@ -226,13 +254,22 @@ def sample_count(rng: np.random.Generator, counts: tuple[int, int]) -> int:
     return int(rng.integers(counts[0], counts[1] + 1))
 
 
-def as_range(value: Sequence[float] | Range) -> Range:
-    """Accept [low, high] lists from configs."""
+def as_range(value: Sequence[float] | Range, name: str = "range", positive: bool = True) -> Range:
+    """Accept [low, high] lists of finite numbers from configs (sizes: both positive)."""
     if isinstance(value, Range):
         return value
-    low, high = (float(v) for v in value)
+    values = list(value)
+    if len(values) != 2 or any(
+        isinstance(v, bool) or not isinstance(v, int | float) for v in values
+    ):
+        raise ValueError(f"{name} must be two numbers [low, high], got {values}")
+    low, high = (float(v) for v in values)
+    if not (math.isfinite(low) and math.isfinite(high)):
+        raise ValueError(f"{name} must be finite, got [{low}, {high}]")
     if low > high:
-        raise ValueError(f"range [{low}, {high}] is empty")
+        raise ValueError(f"{name}: range [{low}, {high}] is empty")
+    if positive and low <= 0:
+        raise ValueError(f"{name} must be positive, got [{low}, {high}]")
     return Range(low, high)
 
 
@@ -243,9 +280,19 @@ class PlanarDomain(Domain):
     object_types: tuple[Type, ...] = ()
     container_types: tuple[Type, ...] = ()
 
-    def __init__(self, num_obstacles: int = 0, obstacle_size: Sequence[float] = (0.5, 1.5)) -> None:
-        self.num_obstacles = int(num_obstacles)
-        self.obstacle_size = as_range(obstacle_size)
+    def __init__(
+        self, num_obstacles: int = 0, obstacle_size: Sequence[float] = NO_CLUTTER_SIZE
+    ) -> None:
+        """Clutter (obstacles not in the goal) is an option of the pick-and-place domains."""
+        self.num_obstacles = as_count(num_obstacles, "num_obstacles")
+        self.obstacle_size = as_range(obstacle_size, "obstacle_size")
+        most = int(MAX_CLUTTER_FRACTION * geo.ROOM_SIZE**2 / self.obstacle_size.high**2)
+        if self.num_obstacles > most:
+            raise ValueError(
+                f"num_obstacles={self.num_obstacles}: obstacles of up to "
+                f"{self.obstacle_size.high:g} x {self.obstacle_size.high:g} would cover more "
+                f"than {MAX_CLUTTER_FRACTION:.0%} of the room; at most {most} fit"
+            )
 
     # ----- symbolic model -------------------------------------------------------------
     @property
@@ -454,6 +501,13 @@ class PlanarDomain(Domain):
         relative_yaw = geo.wrap_angle(float(vec[YAW] - robot[2]))
         return np.array([local[0], local[1], relative_yaw, vec[W], vec[L]])
 
+    def feature_names(self, ground_op: GroundOperator) -> tuple[str, ...]:
+        """robot.*, payload.*, then arg<i>.* per operator object (matches `features`)."""
+        names = [f"robot.{n}" for n in ROBOT_FEATURES] + [f"payload.{n}" for n in PAYLOAD_NAMES]
+        for i, obj in enumerate(ground_op.objects):
+            names += [f"arg{i}.{n}" for n in obj.type.feature_names]
+        return tuple(names)
+
     def features(self, state: State, objects: Sequence[Object]) -> np.ndarray:
         """Robot features, the payload, then each operator object's rectangle features."""
         return np.concatenate(
@@ -463,7 +517,7 @@ class PlanarDomain(Domain):
     def aux_signals(
         self, state: State, ground_op: GroundOperator, params: np.ndarray
     ) -> np.ndarray:
-        """Intended geometric effects (DESIGN.md §5): 7 for NavigateTo, 4 for Pick / Place."""
+        """Intended geometric effects (7 for NavigateTo, 4 for Pick and Place)."""
         params = ground_op.controller.clip(params)
         name = ground_op.controller.name
         if name == NAVIGATE.name:
@@ -490,12 +544,15 @@ class PlanarDomain(Domain):
 
     # ----- problem generation helpers -------------------------------------------------
     def sample_task(self, rng: np.random.Generator) -> Task:
-        """Retry the domain's generator until it produces a valid layout."""
-        for _ in range(1000):
+        """Retry the domain's generator until it produces a valid layout (bounded)."""
+        for _ in range(TASK_GENERATION_TRIES):
             task = self.generate(rng)
             if task is not None:
                 return task
-        raise RuntimeError(f"{self.name}: could not generate a problem in 1000 tries")
+        raise RuntimeError(
+            f"{self.name}: no valid layout in {TASK_GENERATION_TRIES} tries; the sizes, "
+            "counts or clutter do not fit in the room"
+        )
 
     def generate(self, rng: np.random.Generator) -> Task | None:
         """One attempt at a problem; None if the random layout was infeasible."""
@@ -669,22 +726,26 @@ class ContainerDomain(PlanarDomain):
         object_length: Sequence[float] | None,
         container_width: Sequence[float],
         container_length: Sequence[float] | None,
-        object_gap: float = 0.5,
-        container_wall_gap: float = 0.0,
-        num_obstacles: int = 0,
-        obstacle_size: Sequence[float] = (0.5, 1.5),
+        object_gap: float,
+        container_wall_gap: float,
+        num_obstacles: int,
+        obstacle_size: Sequence[float],
     ) -> None:
         """A `None` length makes squares (the width is then the side)."""
         super().__init__(num_obstacles, obstacle_size)
         self.object_types = (self.object_type,)
         self.container_types = (self.container_type,)
         self.num_objects = as_count_range(num_objects)
-        self.object_width = as_range(object_width)
-        self.object_length = None if object_length is None else as_range(object_length)
-        self.container_width = as_range(container_width)
-        self.container_length = None if container_length is None else as_range(container_length)
-        self.object_gap = float(object_gap)
-        self.container_wall_gap = float(container_wall_gap)
+        self.object_width = as_range(object_width, "object_width")
+        self.object_length = (
+            None if object_length is None else as_range(object_length, "object_length")
+        )
+        self.container_width = as_range(container_width, "container_width")
+        self.container_length = (
+            None if container_length is None else as_range(container_length, "container_length")
+        )
+        self.object_gap = as_size(object_gap, "object_gap")
+        self.container_wall_gap = as_size(container_wall_gap, "container_wall_gap")
 
     def sample_container_size(self, rng: np.random.Generator) -> tuple[float, float]:
         """(w, l) of a new container."""

@@ -7,7 +7,7 @@ import pytest
 
 from tamp_ll.core import GroundAtom, Object, State
 from tamp_ll.domains.planar import geometry as geo
-from tamp_ll.domains.planar.books import BOOK, SHELF, BooksDomain
+from tamp_ll.domains.planar.books import BOOK, SHELF
 from tamp_ll.domains.planar.world import (
     HAND_EMPTY,
     HOLDING,
@@ -20,6 +20,7 @@ from tamp_ll.domains.planar.world import (
     ROBOT,
     PlanarDomain,
 )
+from tamp_ll.experiments.common import load_domain
 
 NAV, PICK, PLACE = OPERATORS
 BOOK0, BOOK1 = Object("book0", BOOK), Object("book1", BOOK)
@@ -30,7 +31,7 @@ rect = PlanarDomain.rect
 
 @pytest.fixture
 def domain():
-    return BooksDomain()
+    return load_domain("books")
 
 
 def robot(x, y, yaw=0.0, hand_empty=1.0, extension=0.0):

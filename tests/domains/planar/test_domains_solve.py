@@ -1,11 +1,7 @@
-"""Every planar domain: configs match the code defaults, and a seeded problem gets solved."""
-
-from pathlib import Path
+"""Every planar domain, built from its config file: a seeded problem gets solved."""
 
 import numpy as np
 import pytest
-from hydra.utils import instantiate
-from omegaconf import OmegaConf
 
 from tamp_ll.domains.planar.blocks import BlocksDomain
 from tamp_ll.domains.planar.books import BooksDomain
@@ -15,10 +11,10 @@ from tamp_ll.domains.planar.lshape import LShapeDomain
 from tamp_ll.domains.planar.push import PushDomain
 from tamp_ll.domains.planar.sticks import SticksDomain
 from tamp_ll.domains.planar.world import MOVABLE
+from tamp_ll.experiments.common import load_domain
 from tamp_ll.planning.sesame import PlannerConfig, SeSamEPlanner
 from tamp_ll.samplers.uniform import UniformSampler
 
-CONF_DOMAIN = Path(__file__).resolve().parents[3] / "tamp_ll" / "conf" / "domain"
 PLANAR = {
     "books": BooksDomain,
     "cups": CupsDomain,
@@ -31,17 +27,9 @@ PICK_AND_PLACE_STEPS = ["NavigateTo", "Pick", "NavigateTo", "Place"]
 
 
 def from_config(name):
-    return instantiate(OmegaConf.load(CONF_DOMAIN / f"{name}.yaml"))
-
-
-@pytest.mark.parametrize("name", [*PLANAR, *VISUALIZATION])
-def test_config_file_equals_the_code_defaults(name):
-    domain_class = {**PLANAR, **VISUALIZATION}[name]
-    configured = from_config(name)
-    assert type(configured) is domain_class and configured.name == name
-    a = configured.sample_task(np.random.default_rng(5))
-    b = domain_class().sample_task(np.random.default_rng(5))
-    assert a.init.allclose(b.init) and a.goal == b.goal and a.domain == name
+    domain = load_domain(name)
+    assert type(domain) is {**PLANAR, **VISUALIZATION}[name] and domain.name == name
+    return domain
 
 
 def solve(domain, seed):

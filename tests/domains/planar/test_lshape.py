@@ -13,10 +13,10 @@ from tamp_ll.domains.planar.lshape import (
     LSHAPE_CONTAINER,
     PLACE_BAR_OP,
     PLACE_BLOCK_OP,
-    LShapeDomain,
     free_center_exists,
 )
 from tamp_ll.domains.planar.world import IN, PlanarDomain
+from tamp_ll.experiments.common import load_domain
 
 BLOCK = Object("block", LSHAPE_BLOCK)
 BAR = Object("bar", LSHAPE_BAR)
@@ -25,7 +25,7 @@ L_CONTAINER = Object("lshape", LSHAPE_CONTAINER)
 
 @pytest.fixture
 def domain():
-    return LShapeDomain()
+    return load_domain("lshape")
 
 
 @pytest.fixture

@@ -7,12 +7,13 @@ import pytest
 
 from tamp_ll.core import GroundAtom, Object, State
 from tamp_ll.domains.planar import geometry as geo
-from tamp_ll.domains.planar.blocks import BIN, BLOCK, BlocksDomain
-from tamp_ll.domains.planar.books import BOOK, BooksDomain
-from tamp_ll.domains.planar.boxes import BOX, TRAY, BoxesDomain
-from tamp_ll.domains.planar.cups import CUP, CUPBOARD, CupsDomain
-from tamp_ll.domains.planar.sticks import STICK, STICK_CONTAINER, SticksDomain
+from tamp_ll.domains.planar.blocks import BIN, BLOCK
+from tamp_ll.domains.planar.books import BOOK
+from tamp_ll.domains.planar.boxes import BOX, TRAY
+from tamp_ll.domains.planar.cups import CUP, CUPBOARD
+from tamp_ll.domains.planar.sticks import STICK, STICK_CONTAINER
 from tamp_ll.domains.planar.world import IN, NAV_MARGIN, OPERATORS, ROBOT, PlanarDomain
+from tamp_ll.experiments.common import load_domain
 
 NAV, PICK, PLACE = OPERATORS
 rect = PlanarDomain.rect
@@ -49,7 +50,7 @@ def cup_state(robot_vec, cup_yaw=0.0):
 
 
 def pick_cup(state, extension, theta):
-    return CupsDomain().step(state, PICK.ground([CUP0]), np.array([extension, theta]))
+    return load_domain("cups").step(state, PICK.ground([CUP0]), np.array([extension, theta]))
 
 
 def test_cup_picked_across_its_handle_with_small_angle():
@@ -74,7 +75,10 @@ def test_cup_grasped_away_from_its_handle_fails():
     # A book of the same size in the same place is picked: it is the cup's rule.
     book = Object("book0", BOOK)
     books_state = State({ROBOT: left[ROBOT], book: left[CUP0]})
-    assert BooksDomain().step(books_state, PICK.ground([book]), np.array([0.5, 0.0])) is not None
+    assert (
+        load_domain("books").step(books_state, PICK.ground([book]), np.array([0.5, 0.0]))
+        is not None
+    )
     # Across the handle but with the tip too deep inside the cup (0.4 behind the edge).
     assert pick_cup(cup_state(robot(11.0, 10.0, math.pi)), 0.45, 0.0) is None
 
@@ -91,12 +95,12 @@ def test_cup_navigation_aux_refers_to_the_handle():
     state = cup_state(robot(3.0, 3.0))
     # Target (5, 10): local (-3, 0); the nearest handle point is (0.5, 0), 3.5 away.
     params = np.array([-3.0 / (0.5 + NAV_MARGIN), 0.0])
-    aux = CupsDomain().aux_signals(state, NAV.ground([CUP0]), params)
+    aux = load_domain("cups").aux_signals(state, NAV.ground([CUP0]), params)
     np.testing.assert_allclose(aux, [3.5, 0.5, 0.0, 5.0, 10.0, -3.0, 0.0], atol=1e-12)
 
 
 def test_generated_cupboard_is_flush_with_a_wall_and_handles_are_clear():
-    domain = CupsDomain()
+    domain = load_domain("cups")
     for seed in range(10):
         task = domain.sample_task(np.random.default_rng(seed))
         corners = geo.rect_corners(*task.init[CUPBOARD0][:5])
@@ -136,7 +140,7 @@ def tray_state(box_x):
 
 
 def test_box_with_centre_in_a_pocket_is_in_the_tray():
-    domain = BoxesDomain(pocket_length=2.5)
+    domain = load_domain("boxes", pocket_length=2.5)
     for x in (5.0, 15.0):
         after = place(domain, tray_state(x), BOX0, TRAY0, 1.0)
         assert after is not None
@@ -145,7 +149,7 @@ def test_box_with_centre_in_a_pocket_is_in_the_tray():
 
 
 def test_box_outside_the_pockets_fails_even_inside_the_tray():
-    domain = BoxesDomain(pocket_length=2.5)
+    domain = load_domain("boxes", pocket_length=2.5)
     assert place(domain, tray_state(10.0), BOX0, TRAY0, 1.0) is None  # middle of the tray
     assert place(domain, tray_state(7.0), BOX0, TRAY0, 1.0) is None  # 0.5 past the pocket
     assert place(domain, tray_state(5.0), BOX0, TRAY0, 0.2) is None  # centre short of it
@@ -156,7 +160,7 @@ def test_box_outside_the_pockets_fails_even_inside_the_tray():
 
 
 def test_tray_navigation_aux_refers_to_the_nearer_pocket():
-    domain = BoxesDomain(pocket_length=2.5)
+    domain = load_domain("boxes", pocket_length=2.5)
     state = tray_state(10.0)
     # Target in the tray's frame (3, 4): nearer pocket spans y in [3.5, 6], nearest (2, 4).
     nav_params = np.array([3.0 / (2.0 + NAV_MARGIN), 4.0 / (6.0 + NAV_MARGIN)])
@@ -183,7 +187,7 @@ def stick_state(stick_yaw):
 
 
 def test_aligned_stick_fits_in_the_container():
-    domain = SticksDomain()
+    domain = load_domain("sticks")
     for yaw in (math.pi / 2, -math.pi / 2, math.pi / 2 + 0.3):  # aligned, or nearly
         after = place(domain, stick_state(yaw), STICK0, CONT0, 1.0)
         assert after is not None
@@ -191,7 +195,7 @@ def test_aligned_stick_fits_in_the_container():
 
 
 def test_stick_across_the_container_fails():
-    domain = SticksDomain()
+    domain = load_domain("sticks")
     assert place(domain, stick_state(0.0), STICK0, CONT0, 1.0) is None  # across
     assert place(domain, stick_state(math.pi / 4), STICK0, CONT0, 1.0) is None  # diagonal
 
@@ -213,7 +217,7 @@ def block_state(block_yaw):
 
 
 def test_block_fully_inside_the_bin_passes():
-    domain = BlocksDomain()
+    domain = load_domain("blocks")
     for yaw in (0.0, math.pi / 4):
         after = place(domain, block_state(yaw), BLOCK0, BIN0, 1.0)  # centre (10, 8.5)
         assert after is not None
@@ -221,7 +225,7 @@ def test_block_fully_inside_the_bin_passes():
 
 
 def test_block_with_one_corner_outside_the_bin_fails():
-    domain = BlocksDomain()
+    domain = load_domain("blocks")
     # Turned 45 degrees at (10, 8.2): only the bottom corner (y = 7.92) is outside.
     state = block_state(math.pi / 4)
     corners = geo.rect_corners(10.0, 8.2, 0.4, 0.4, math.pi / 4)

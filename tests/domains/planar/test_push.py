@@ -12,10 +12,10 @@ from tamp_ll.domains.planar.push import (
     PUSH_BLOCK,
     PUSH_GOAL,
     PUSH_OP,
-    PushDomain,
     distances_into_goal,
 )
 from tamp_ll.domains.planar.world import NAV_MARGIN, REACHABLE, ROBOT, PlanarDomain
+from tamp_ll.experiments.common import load_domain
 
 BLOCK = Object("push_block", PUSH_BLOCK)
 GOAL = Object("goal", PUSH_GOAL)
@@ -23,7 +23,7 @@ GOAL = Object("goal", PUSH_GOAL)
 
 @pytest.fixture
 def domain():
-    return PushDomain()
+    return load_domain("push")
 
 
 @pytest.fixture

@@ -5,8 +5,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hydra import compose, initialize_config_dir
-from hydra.utils import instantiate
 
 from tamp_ll.core import Object, State
 from tamp_ll.domains.planar.blocks import BLOCK
@@ -16,6 +14,7 @@ from tamp_ll.domains.planar.cups import CUP, CUPBOARD
 from tamp_ll.domains.planar.sticks import STICK
 from tamp_ll.domains.planar.suite import PlanarSuite
 from tamp_ll.domains.planar.world import CONTAINER, MOVABLE, OPERATORS, ROBOT, PlanarDomain
+from tamp_ll.experiments.common import load_domain
 
 CONF_DIR = Path(__file__).resolve().parents[3] / "tamp_ll" / "conf"
 MEMBER_TYPES = {"books": BOOK, "cups": CUP, "boxes": BOX, "sticks": STICK, "blocks": BLOCK}
@@ -23,7 +22,7 @@ MEMBER_TYPES = {"books": BOOK, "cups": CUP, "boxes": BOX, "sticks": STICK, "bloc
 
 @pytest.fixture(scope="module")
 def suite():
-    return PlanarSuite()
+    return load_domain("suite_2d")
 
 
 def test_types_are_the_union_of_the_members(suite):
@@ -48,13 +47,16 @@ def test_drawing_from_a_named_member_gives_its_task(suite, name):
 
 
 def test_active_member_and_mixed_stream():
-    assert PlanarSuite(active="sticks").sample_task(np.random.default_rng(1)).domain == "sticks"
-    mixed = PlanarSuite(active="mixed")
+    assert (
+        load_domain("suite_2d", active="sticks").sample_task(np.random.default_rng(1)).domain
+        == "sticks"
+    )
+    mixed = load_domain("suite_2d", active="mixed")
     rng = np.random.default_rng(0)
     drawn = {mixed.sample_task(rng).domain for _ in range(25)}
     assert drawn <= set(MEMBER_TYPES) and len(drawn) >= 4
     with pytest.raises(ValueError, match="unknown suite member"):
-        PlanarSuite(active="kitchen")
+        load_domain("suite_2d", active="kitchen")
     with pytest.raises(KeyError):
         mixed.sample_task_from("kitchen", rng)
 
@@ -113,12 +115,13 @@ def test_shared_controllers_and_equal_feature_dimensions(suite):
 
 
 def test_hydra_config_composes_the_members_calibrated_configs():
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["domain=suite_2d", "domain.active=cups"])
-    suite = instantiate(cfg.domain)
+    from tamp_ll.experiments.common import load_option
+
+    node = load_option("domain", "suite_2d")
+    suite = load_domain("suite_2d", active="cups")
     assert isinstance(suite, PlanarSuite) and suite.active == "cups"
     assert suite.member_names == ["books", "cups", "boxes", "sticks", "blocks"]
-    assert (
-        suite.members["sticks"].container_wall_gap == cfg.domain.members.sticks.container_wall_gap
-    )
+    sticks = load_option("domain", "sticks")
+    assert node.members.sticks == sticks
+    assert suite.members["sticks"].container_wall_gap == sticks.container_wall_gap
     assert suite.sample_task(np.random.default_rng(0)).domain == "cups"

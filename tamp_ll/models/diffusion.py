@@ -1,9 +1,8 @@
-"""A conditional DDPM over controller parameters with an auxiliary geometric head (DESIGN.md §6)."""
+"""A conditional DDPM over controller parameters with an auxiliary head (docs/architecture.md)."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Any
 
 import lightning as L
@@ -11,41 +10,11 @@ import numpy as np
 import torch
 from torch import nn
 
-from tamp_ll.core.settings import settings_from
-from tamp_ll.learning.fitting import TrainerSettings, fit_module
-from tamp_ll.samplers.scaling import as_tensor, box_to_unit, fit_range, unit_to_box
+from tamp_ll.models.config import DiffusionConfig, TrainerSettings
+from tamp_ll.models.fitting import Batch, fit_module
+from tamp_ll.models.scaling import as_tensor, box_to_unit, fit_range, unit_to_box
 
 MIN_TIME_EMBEDDING_DIM = 8
-
-
-@dataclass(frozen=True)
-class DiffusionConfig:
-    """Hyperparameters of `conf/model/diffusion.yaml`."""
-
-    hidden_dim: int = 256
-    num_hidden_layers: int = 2
-    num_diffusion_steps: int = 100
-    cosine_s: float = 0.008
-    beta_min: float = 1e-4
-    beta_max: float = 0.9999
-    learning_rate: float = 1e-3
-    batch_size: int = 512
-    epochs: int = 1000
-    replay_epochs: int = 100
-    aux_loss_weight: float = 1.0
-    time_embedding_dim: int | None = None  # None: the feature dimension (at least 8)
-    candidate_batch_size: int = 25
-
-    @classmethod
-    def from_dict(cls, values: dict[str, Any]) -> DiffusionConfig:
-        """Build from a config mapping, naming any unknown or impossible value."""
-        config = settings_from(cls, values, "model")
-        for name in ("hidden_dim", "num_hidden_layers", "num_diffusion_steps", "batch_size"):
-            if getattr(config, name) <= 0:
-                raise ValueError(f"model.{name} must be positive, got {getattr(config, name)}")
-        if config.epochs < 0 or config.replay_epochs < 0:
-            raise ValueError("model.epochs and model.replay_epochs must be non-negative")
-        return config
 
 
 def cosine_betas(num_steps: int, s: float, beta_min: float, beta_max: float) -> np.ndarray:
@@ -68,7 +37,7 @@ def sinusoidal_embedding(t: torch.Tensor, dim: int) -> torch.Tensor:
     return emb
 
 
-class DiffusionSampler(L.LightningModule):
+class DiffusionModel(L.LightningModule):
     """Noise head and aux head over a shared MLP trunk of [scaled x, phi_t, emb(t)].
 
     The aux head reads the trunk at (x, clean phi, t = 0) and predicts the aux signals z;
@@ -109,12 +78,14 @@ class DiffusionSampler(L.LightningModule):
         self.register_buffer("alpha_bar", alpha_bar)  # index 0..T, alpha_bar[0] = 1
         self.register_buffer("param_low", torch.tensor(param_low, dtype=torch.float64))
         self.register_buffer("param_high", torch.tensor(param_high, dtype=torch.float64))
-        # Ranges of x and z, fitted at the first fit and then kept (DESIGN.md §6).
+        # Ranges of x and z, fitted at the first fit and then kept (docs/architecture.md).
         self.register_buffer("x_low", torch.zeros(x_dim, dtype=torch.float64))
         self.register_buffer("x_span", torch.ones(x_dim, dtype=torch.float64))
         self.register_buffer("z_low", torch.zeros(z_dim, dtype=torch.float64))
         self.register_buffer("z_span", torch.ones(z_dim, dtype=torch.float64))
         self.register_buffer("is_fitted", torch.zeros((), dtype=torch.bool))
+        # Adam's moments, kept between fits so finetune / replay continue the optimizer too.
+        self.optimizer_state: dict[str, Any] | None = None
 
     # ----- network --------------------------------------------------------------------
     def _features(self, x: torch.Tensor, phi: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
@@ -130,9 +101,8 @@ class DiffusionSampler(L.LightningModule):
         return self.aux_head(self._features(x, phi, t))
 
     # ----- training -------------------------------------------------------------------
-    def training_step(self, batch: tuple[torch.Tensor, ...], batch_idx: int) -> torch.Tensor:
-        """Noise MSE at a random step plus aux MSE at t = 0."""
-        x, phi0, z = batch
+    def part_loss(self, x: torch.Tensor, phi0: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
+        """Noise MSE at a random step plus the aux MSE at t = 0, for one minibatch."""
         steps = self.config.num_diffusion_steps
         t = torch.randint(1, steps + 1, (x.shape[0],), device=x.device)
         noise = torch.randn_like(phi0)
@@ -142,9 +112,38 @@ class DiffusionSampler(L.LightningModule):
         aux_loss = nn.functional.mse_loss(self.predict_aux_scaled(x, phi0), z)
         return noise_loss + self.config.aux_loss_weight * aux_loss
 
+    def training_step(self, batch: Batch, batch_idx: int) -> torch.Tensor:
+        """Sum of the parts' losses (one part, or old + new under replay)."""
+        return sum(self.part_loss(*part) for part in batch)
+
     def configure_optimizers(self) -> torch.optim.Optimizer:
-        """Adam with PyTorch defaults apart from the learning rate."""
-        return torch.optim.Adam(self.parameters(), lr=self.config.learning_rate)
+        """Adam with PyTorch defaults apart from the learning rate (its state carried over)."""
+        optimizer = torch.optim.Adam(self.parameters(), lr=self.config.learning_rate)
+        if self.optimizer_state is not None:
+            optimizer.load_state_dict(self.optimizer_state)
+        return optimizer
+
+    def on_train_end(self) -> None:
+        """Keep the optimizer's state for the next warm-started fit."""
+        self.optimizer_state = self.trainer.optimizers[0].state_dict()
+
+    def reset_optimizer(self) -> None:
+        """Forget Adam's moments (a fresh fit)."""
+        self.optimizer_state = None
+
+    def fit_ranges(self, x: np.ndarray, z: np.ndarray) -> None:
+        """Fit the x / z input and target ranges (at the first fit, or when retraining)."""
+        for name, values in (("x", x), ("z", z)):
+            low, span = getattr(self, f"{name}_low"), getattr(self, f"{name}_span")
+            fitted_low, fitted_span = fit_range(values)
+            low.copy_(torch.as_tensor(fitted_low))
+            span.copy_(torch.as_tensor(fitted_span))
+
+    def training_tensors(
+        self, x: np.ndarray, phi: np.ndarray, z: np.ndarray
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Scaled (x, phi, z) as the network sees them."""
+        return self.scale_x(x), self.scale_phi(phi), self.scale_z(z)
 
     def scale_x(self, x: np.ndarray) -> torch.Tensor:
         """Features -> network input."""
@@ -158,27 +157,15 @@ class DiffusionSampler(L.LightningModule):
         """Params in the box -> [-1, 1]."""
         return as_tensor(box_to_unit(phi, self.param_low.numpy(), self.param_high.numpy()))
 
-    def fit_data(
-        self,
-        x: np.ndarray,
-        phi: np.ndarray,
-        z: np.ndarray,
-        epochs: int,
-        seed: int,
-        trainer: TrainerSettings | None = None,
-    ) -> None:
-        """Fit on records (fitting the x / z ranges the first time only)."""
-        if not bool(self.is_fitted):
-            for name, values in (("x", x), ("z", z)):
-                low, span = getattr(self, f"{name}_low"), getattr(self, f"{name}_span")
-                fitted_low, fitted_span = fit_range(values)
-                low.copy_(torch.as_tensor(fitted_low))
-                span.copy_(torch.as_tensor(fitted_span))
-        tensors = (self.scale_x(x), self.scale_phi(phi), self.scale_z(z))
-        if epochs > 0:
-            fit_module(self, tensors, epochs, self.config.batch_size, seed, trainer)
+    def fit(
+        self, datamodule: Any, epochs: int, seed: int, trainer: TrainerSettings | None = None
+    ) -> int:
+        """Train on a DataModule's pre-batched tensors; returns the gradient steps taken."""
+        self.train()
+        steps = fit_module(self, datamodule, epochs, seed, trainer)
         self.is_fitted.fill_(True)
         self.eval()
+        return steps
 
     # ----- sampling -------------------------------------------------------------------
     def _noise_predictor(self, xs: torch.Tensor):  # noqa: ANN202 - closure

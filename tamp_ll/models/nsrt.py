@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
 import lightning as L
@@ -10,32 +9,9 @@ import numpy as np
 import torch
 from torch import nn
 
-from tamp_ll.core.settings import settings_from
-from tamp_ll.learning.fitting import TrainerSettings, fit_module
-from tamp_ll.samplers.scaling import as_tensor, box_to_unit, fit_range, unit_to_box
-
-
-@dataclass(frozen=True)
-class NSRTConfig:
-    """Hyperparameters of the NSRT baseline (`sampler=nsrt`)."""
-
-    hidden_dim: int = 256
-    num_hidden_layers: int = 2
-    learning_rate: float = 1e-3
-    batch_size: int = 512
-    regressor_epochs: int = 1000
-    classifier_epochs: int = 300
-    max_rejection_tries: int = 100
-    max_negatives_per_positive: int = 4  # failed samples kept per success, at random
-    min_log_variance: float = -10.0
-
-    @classmethod
-    def from_dict(cls, values: dict[str, Any]) -> NSRTConfig:
-        """Build from a config mapping, naming any unknown or impossible value."""
-        config = settings_from(cls, values, "nsrt")
-        if config.max_rejection_tries <= 0:
-            raise ValueError("nsrt max_rejection_tries must be positive")
-        return config
+from tamp_ll.models.config import NSRTConfig, TrainerSettings
+from tamp_ll.models.fitting import Batch, fit_module
+from tamp_ll.models.scaling import as_tensor, box_to_unit, fit_range, unit_to_box
 
 
 def mlp(inputs: int, outputs: int, hidden: int, layers: int) -> nn.Sequential:
@@ -49,6 +25,19 @@ def mlp(inputs: int, outputs: int, hidden: int, layers: int) -> nn.Sequential:
     return nn.Sequential(*modules)
 
 
+def _adam_with_state(self: L.LightningModule) -> torch.optim.Optimizer:
+    """Adam, continuing from the state of the previous fit when there is one."""
+    optimizer = torch.optim.Adam(self.parameters(), lr=self.config.learning_rate)
+    if getattr(self, "optimizer_state", None) is not None:
+        optimizer.load_state_dict(self.optimizer_state)
+    return optimizer
+
+
+def _keep_optimizer_state(self: L.LightningModule) -> None:
+    """Keep Adam's moments for the next warm-started fit."""
+    self.optimizer_state = self.trainer.optimizers[0].state_dict()
+
+
 class GaussianRegressor(L.LightningModule):
     """x -> mean and diagonal log-variance of scaled params, trained by Gaussian NLL."""
 
@@ -57,6 +46,7 @@ class GaussianRegressor(L.LightningModule):
         self.config = config
         self.phi_dim = phi_dim
         self.net = mlp(x_dim, 2 * phi_dim, config.hidden_dim, config.num_hidden_layers)
+        self.optimizer_state: dict[str, Any] | None = None
 
     def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """(mean, log variance)."""
@@ -64,15 +54,17 @@ class GaussianRegressor(L.LightningModule):
         mean, log_var = out[:, : self.phi_dim], out[:, self.phi_dim :]
         return mean, log_var.clamp(min=self.config.min_log_variance, max=4.0)
 
-    def training_step(self, batch: tuple[torch.Tensor, ...], batch_idx: int) -> torch.Tensor:
-        """Gaussian negative log-likelihood."""
-        x, phi = batch
+    def part_loss(self, x: torch.Tensor, phi: torch.Tensor) -> torch.Tensor:
+        """Gaussian negative log-likelihood of one minibatch."""
         mean, log_var = self(x)
         return 0.5 * (log_var + (phi - mean) ** 2 / log_var.exp()).sum(dim=1).mean()
 
-    def configure_optimizers(self) -> torch.optim.Optimizer:
-        """Adam."""
-        return torch.optim.Adam(self.parameters(), lr=self.config.learning_rate)
+    def training_step(self, batch: Batch, batch_idx: int) -> torch.Tensor:
+        """Sum of the parts' losses."""
+        return sum(self.part_loss(*part) for part in batch)
+
+    configure_optimizers = _adam_with_state
+    on_train_end = _keep_optimizer_state
 
 
 class BinaryClassifier(L.LightningModule):
@@ -83,24 +75,27 @@ class BinaryClassifier(L.LightningModule):
         self.config = config
         self.net = mlp(input_dim, 1, config.hidden_dim, config.num_hidden_layers)
         self.register_buffer("pos_weight", torch.tensor([pos_weight]))
+        self.optimizer_state: dict[str, Any] | None = None
 
     def forward(self, inputs: torch.Tensor) -> torch.Tensor:
         """Logits (n,)."""
         return self.net(inputs)[:, 0]
 
-    def training_step(self, batch: tuple[torch.Tensor, ...], batch_idx: int) -> torch.Tensor:
-        """Weighted binary cross-entropy."""
-        inputs, labels = batch
+    def part_loss(self, inputs: torch.Tensor, labels: torch.Tensor) -> torch.Tensor:
+        """Weighted binary cross-entropy of one minibatch."""
         return nn.functional.binary_cross_entropy_with_logits(
             self(inputs), labels, pos_weight=self.pos_weight
         )
 
-    def configure_optimizers(self) -> torch.optim.Optimizer:
-        """Adam."""
-        return torch.optim.Adam(self.parameters(), lr=self.config.learning_rate)
+    def training_step(self, batch: Batch, batch_idx: int) -> torch.Tensor:
+        """Sum of the parts' losses."""
+        return sum(self.part_loss(*part) for part in batch)
+
+    configure_optimizers = _adam_with_state
+    on_train_end = _keep_optimizer_state
 
 
-class NSRTSampler(nn.Module):
+class NSRTModel(nn.Module):
     """Regressor proposals filtered by the classifier, by rejection within the box."""
 
     def __init__(
@@ -129,58 +124,56 @@ class NSRTSampler(nn.Module):
         self.register_buffer("is_fitted", torch.zeros((), dtype=torch.bool))
         self.register_buffer("has_classifier", torch.zeros((), dtype=torch.bool))
 
-    def _scale_x(self, x: np.ndarray) -> torch.Tensor:
+    def scale_x(self, x: np.ndarray) -> torch.Tensor:
+        """Features -> network input."""
         return as_tensor((np.atleast_2d(x) - self.x_low.numpy()) / self.x_span.numpy())
 
-    def _scale_phi(self, phi: np.ndarray) -> torch.Tensor:
+    def scale_phi(self, phi: np.ndarray) -> torch.Tensor:
+        """Params in the box -> [-1, 1]."""
         return as_tensor(
             box_to_unit(np.atleast_2d(phi), self.param_low.numpy(), self.param_high.numpy())
         )
 
-    def fit_data(
+    def fit_ranges(self, x: np.ndarray) -> None:
+        """Fit the input ranges (at the first fit, or when retraining)."""
+        low, span = fit_range(x)
+        self.x_low.copy_(torch.as_tensor(low))
+        self.x_span.copy_(torch.as_tensor(span))
+
+    def reset_optimizer(self) -> None:
+        """Forget both networks' Adam moments (a fresh fit)."""
+        self.regressor.optimizer_state = None
+        self.classifier.optimizer_state = None
+
+    def regressor_tensors(self, x: np.ndarray, phi: np.ndarray) -> tuple[torch.Tensor, ...]:
+        """(scaled x, scaled phi) of successes."""
+        return self.scale_x(x), self.scale_phi(phi)
+
+    def classifier_tensors(
+        self, x: np.ndarray, phi: np.ndarray, labels: np.ndarray
+    ) -> tuple[torch.Tensor, ...]:
+        """([scaled x, scaled phi], label) rows for the classifier."""
+        inputs = torch.cat([self.scale_x(x), self.scale_phi(phi)], dim=1)
+        return inputs, torch.as_tensor(np.asarray(labels, dtype=np.float32))
+
+    def fit(
         self,
-        x_pos: np.ndarray,
-        phi_pos: np.ndarray,
-        x_neg: np.ndarray,
-        phi_neg: np.ndarray,
+        regressor_data: Any,
+        classifier_data: Any | None,
+        epochs: tuple[int, int],
         seed: int,
+        pos_weight: float,
         trainer: TrainerSettings | None = None,
-    ) -> None:
-        """Regressor on successes; classifier on successes vs (subsampled) failed samples."""
-        cfg = self.config
-        if not bool(self.is_fitted):
-            low, span = fit_range(np.concatenate([x_pos, x_neg]) if len(x_neg) else x_pos)
-            self.x_low.copy_(torch.as_tensor(low))
-            self.x_span.copy_(torch.as_tensor(span))
-        rng = np.random.default_rng(seed)
-        keep = min(len(x_neg), cfg.max_negatives_per_positive * len(x_pos))
-        chosen = rng.choice(len(x_neg), size=keep, replace=False) if keep else np.array([], int)
-        x_neg, phi_neg = x_neg[chosen], phi_neg[chosen]
-        xs, phis = self._scale_x(x_pos), self._scale_phi(phi_pos)
-        if cfg.regressor_epochs > 0:
-            fit_module(
-                self.regressor, (xs, phis), cfg.regressor_epochs, cfg.batch_size, seed, trainer
-            )
-        if keep and cfg.classifier_epochs > 0:
-            inputs = torch.cat(
-                [
-                    torch.cat([xs, phis], dim=1),
-                    torch.cat([self._scale_x(x_neg), self._scale_phi(phi_neg)], dim=1),
-                ]
-            )
-            labels = torch.cat([torch.ones(len(x_pos)), torch.zeros(keep)])
-            self.classifier.pos_weight.fill_(keep / len(x_pos))
-            fit_module(
-                self.classifier,
-                (inputs, labels),
-                cfg.classifier_epochs,
-                cfg.batch_size,
-                seed + 1,
-                trainer,
-            )
-        self.has_classifier.fill_(bool(keep) and cfg.classifier_epochs > 0)
+    ) -> int:
+        """Fit the regressor (and the classifier, given data); returns gradient steps."""
+        steps = fit_module(self.regressor, regressor_data, epochs[0], seed, trainer)
+        if classifier_data is not None:
+            self.classifier.pos_weight.fill_(pos_weight)
+            steps += fit_module(self.classifier, classifier_data, epochs[1], seed + 1, trainer)
+            self.has_classifier.fill_(True)
         self.is_fitted.fill_(True)
         self.eval()
+        return steps
 
     @torch.no_grad()
     def sample(self, x: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, int]:
@@ -191,7 +184,7 @@ class NSRTSampler(nn.Module):
         returned (or, if none lies in the box, the regressor's mean clipped into it).
         """
         tries = self.config.max_rejection_tries
-        xs = self._scale_x(x)
+        xs = self.scale_x(x)
         mean, log_var = self.regressor(xs)
         mean, std = mean[0].double().numpy(), (0.5 * log_var[0]).exp().double().numpy()
         proposals = mean + std * rng.standard_normal((tries, len(mean)))

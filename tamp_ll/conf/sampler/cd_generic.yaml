@@ -1,0 +1,8 @@
+# Cross-domain generic: per controller, trained on every domain's data (offline study "CD generic").
+# experiment=solve needs a trained bank: sampler.checkpoint=<run dir of experiment=offline>/bank.pt
+_target_: tamp_ll.samplers.learned.DiffusionSampler
+pooling: generic
+checkpoint: null
+base_sampler: auto           # auto (hand-crafted where the domain has one, else uniform) | uniform | handcrafted
+candidate_batch_size: null   # null: model.candidate_batch_size of the bank
+training_scope: all          # offline study: trained on every domain's data pooled

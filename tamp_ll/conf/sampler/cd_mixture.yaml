@@ -1,0 +1,9 @@
+# Cross-domain mixture (offline study "CD mixture"): specialized + cross-domain generic + base
+# sampler, weighted per call like `mixture`.
+defaults:
+  - weighting: geometric
+_target_: tamp_ll.samplers.mixture.MixtureSampler
+checkpoint: null
+base_sampler: auto           # auto (hand-crafted where the domain has one, else uniform) | uniform | handcrafted
+candidate_batch_size: null   # null: model.candidate_batch_size of the bank
+training_scope: all          # offline study: generic models see every domain's data

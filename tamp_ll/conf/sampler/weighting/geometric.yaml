@@ -1,0 +1,2 @@
+# The paper's weighting: 1 / (normalized aux error + 1e-6); the base sampler's error is sqrt(D).
+_target_: tamp_ll.samplers.weighting.GeometricWeighting

@@ -1,0 +1,4 @@
+# From the previous weights and Adam state, model.replay_epochs; each step sums the loss of
+# one minibatch of new and one of old data (1:1 whatever their sizes).
+_target_: tamp_ll.learning.strategies.ReplayStrategy
+buffer_size: null   # null: replay all old data (the paper); N: a reservoir sample of N rows

@@ -1,0 +1,384 @@
+"""From the command line to a run: compose, validate, claim the run directory, then run.
+
+Before Hydra writes anything, `preflight` composes the config of every job the command
+line asks for (a multirun sweep is expanded), validates every setting, and claims the run
+(or sweep) directory. A bad input therefore ends with one line on stderr and exit code 2,
+and leaves nothing behind; an existing run's files are never touched.
+"""
+
+from __future__ import annotations
+
+import importlib
+import logging
+import os
+import signal
+import sys
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+from omegaconf import DictConfig, OmegaConf
+
+from tamp_ll.experiments.common import ConfigError, RunContext, RunInterrupted
+from tamp_ll.experiments.rundir import (
+    RunClaim,
+    RunDirError,
+    claim,
+    prepare_dir,
+    read_status,
+    reset_process_run_id,
+)
+
+log = logging.getLogger(__name__)
+CONFIG_MODULE = "tamp_ll.conf"
+CONFIG_NAME = "config"
+EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
+# Hydra flags that only print information: hand them to Hydra untouched.
+INFO_FLAGS = {
+    "--help",
+    "-h",
+    "--hydra-help",
+    "--cfg",
+    "-c",
+    "--info",
+    "-i",
+    "--shell-completion",
+    "-sc",
+    "--version",
+}
+MULTIRUN_FLAGS = {"--multirun", "-m"}
+VALUE_FLAGS = {
+    "--config-name",
+    "-cn",
+    "--config-dir",
+    "-cd",
+    "--config-path",
+    "-cp",
+    "--package",
+    "-p",
+    "--experimental-rerun",
+}
+
+
+@dataclass
+class CommandLine:
+    """The parts of a `python -m tamp_ll.run` command line that preflight needs."""
+
+    overrides: list[str]
+    multirun: bool = False
+    info_only: bool = False
+    config_name: str = CONFIG_NAME
+    config_dirs: list[str] = field(default_factory=list)
+
+
+def parse_command_line(argv: Sequence[str]) -> CommandLine:
+    """Split Hydra's flags from the overrides."""
+    line = CommandLine(overrides=[])
+    args = list(argv)
+    i = 0
+    while i < len(args):
+        arg = args[i]
+        name, _, inline = arg.partition("=") if arg.startswith("--") else (arg, "", "")
+        if name in INFO_FLAGS or arg in INFO_FLAGS:
+            line.info_only = True
+        elif arg in MULTIRUN_FLAGS:
+            line.multirun = True
+        elif name in VALUE_FLAGS:
+            value = inline or (args[i + 1] if i + 1 < len(args) else "")
+            i += 0 if inline else 1
+            if name in ("--config-name", "-cn"):
+                line.config_name = value
+            elif name in ("--config-dir", "-cd"):
+                line.config_dirs.append(str(Path(value).resolve()))
+        else:
+            line.overrides.append(arg)
+        i += 1
+    if any(o.startswith("hydra.mode=") and o.endswith("MULTIRUN") for o in line.overrides):
+        line.multirun = True
+    return line
+
+
+# ----- composing ------------------------------------------------------------------------
+def hydra_error_line(exc: BaseException) -> str:
+    """One line for an error Hydra or OmegaConf raised while composing."""
+    from hydra.errors import MissingConfigException
+
+    if isinstance(exc, MissingConfigException) and exc.missing_cfg_file and exc.options:
+        group, _, choice = exc.missing_cfg_file.rpartition("/")
+        return f"unknown {group} '{choice}' (choose from: {', '.join(sorted(exc.options))})"
+    cause = exc.__cause__ or exc.__context__
+    text = str(exc)
+    if "Ambiguous value for argument" in text:
+        argument = text.split("'")[1] if "'" in text else text
+        return f"'{argument}' has a comma: add -m to sweep over it, or write a list as key=[a,b]"
+    if "Could not override" in text or "Key '" in text and "not in" in text:
+        key = text.split("'")[1] if "'" in text else text
+        return f"unknown config key '{key}' (add a new key with +{key}=...)"
+    lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
+    lines = [
+        ln
+        for ln in lines
+        if not ln.startswith(("Set the environment", "object_type", "reference_type"))
+    ]
+    if cause is not None and not lines[1:]:
+        extra = [ln.strip() for ln in str(cause).splitlines() if ln.strip()]
+        lines += [ln for ln in extra if not ln.startswith(("object_type", "reference_type"))]
+    return " ".join(lines).replace("    ", " ")
+
+
+@dataclass(frozen=True)
+class ComposedJob:
+    """One job's resolved config and where Hydra would write it."""
+
+    cfg: DictConfig  # the job config, resolved, without Hydra's node
+    run_dir: Path
+    sweep_dir: Path
+    experiment: str
+
+
+def compose_job(line: CommandLine, overrides: Sequence[str]) -> ComposedJob:
+    """Compose and resolve one job's config; bad input raises ConfigError."""
+    from hydra import compose, initialize_config_module
+    from hydra.core.global_hydra import GlobalHydra
+    from hydra.core.hydra_config import HydraConfig
+
+    from tamp_ll.experiments.settings import register_schemas
+
+    register_schemas()
+    extra = list(overrides)
+    if line.config_dirs:
+        extra.append(f"hydra.searchpath=[{','.join('file://' + d for d in line.config_dirs)}]")
+    GlobalHydra.instance().clear()
+    try:
+        with initialize_config_module(CONFIG_MODULE, version_base="1.3"):
+            cfg = compose(line.config_name, overrides=extra, return_hydra_config=True)
+            HydraConfig.instance().set_config(cfg)
+            keys = [k for k in cfg if k != "hydra"]
+            job = OmegaConf.to_container(OmegaConf.masked_copy(cfg, keys), resolve=True)
+            run_dir = str(OmegaConf.select(cfg, "hydra.run.dir"))
+            sweep_dir = str(OmegaConf.select(cfg, "hydra.sweep.dir"))
+            experiment = str(cfg.hydra.runtime.choices.get("experiment"))
+    except ConfigError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - Hydra and OmegaConf raise many types
+        raise ConfigError(hydra_error_line(exc)) from exc
+    finally:
+        GlobalHydra.instance().clear()
+    return ComposedJob(OmegaConf.create(job), Path(run_dir), Path(sweep_dir), experiment)
+
+
+def sweep_jobs(overrides: Sequence[str]) -> list[list[str]]:
+    """The override list of every job of a multirun, in Hydra's order."""
+    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    try:
+        parsed = OverridesParser.create().parse_overrides(list(overrides))
+        batches = BasicSweeper.split_arguments(parsed, None)
+    except Exception as exc:  # noqa: BLE001
+        raise ConfigError(hydra_error_line(exc)) from exc
+    return [job for batch in batches for job in batch]
+
+
+# ----- validating -------------------------------------------------------------------------
+def experiment_module(cfg: DictConfig) -> ModuleType:
+    """The module named by `runner` (it has `validate(cfg)` and `run(cfg, ctx)`)."""
+    try:
+        return importlib.import_module(str(cfg.runner))
+    except ImportError as exc:
+        raise ConfigError(f"unknown runner '{cfg.runner}': {exc}") from exc
+
+
+def validate_job(cfg: DictConfig) -> ModuleType:
+    """Every check an experiment makes before it writes anything."""
+    from tamp_ll.experiments.common import validate_common
+
+    validate_common(cfg)
+    module = experiment_module(cfg)
+    module.validate(cfg)
+    if bool(cfg.resume) and not getattr(module, "RESUMABLE", False):
+        name = module.__name__.rsplit(".", 1)[-1]
+        raise ConfigError(f"resume=true: experiment {name} cannot resume")
+    return module
+
+
+def job_config(cfg: DictConfig) -> dict[str, Any]:
+    """The resolved job config without Hydra's node (what run.json records)."""
+    return {k: v for k, v in OmegaConf.to_container(cfg, resolve=True).items() if k != "hydra"}
+
+
+@dataclass
+class Preflight:
+    """What preflight found and holds: the run (or sweep) directory claimed for this command."""
+
+    argv: list[str]
+    claim: RunClaim | None = None
+    sweep_dir: Path | None = None
+
+
+_PREFLIGHT: Preflight | None = None
+
+
+def preflight(line: CommandLine) -> Preflight:
+    """Compose and validate every job, then claim the run or sweep directory."""
+    if not line.multirun:
+        job = compose_job(line, line.overrides)
+        module = validate_job(job.cfg)
+        try:
+            held = claim(
+                job.run_dir,
+                job_config(job.cfg),
+                job.experiment,
+                int(job.cfg.seed),
+                list(line.overrides),
+                resume=bool(job.cfg.resume),
+                resumable=getattr(module, "RESUMABLE", False),
+            )
+        except RunDirError as exc:
+            raise ConfigError(str(exc)) from exc
+        return Preflight([*line.overrides, f"hydra.run.dir={job.run_dir}"], claim=held)
+    sweep_dir: Path | None = None
+    for overrides in sweep_jobs(line.overrides):
+        job = compose_job(line, overrides)
+        validate_job(job.cfg)
+        if bool(job.cfg.resume):
+            raise ConfigError("resume=true works for single runs, not for a multirun sweep")
+        sweep_dir = sweep_dir or job.sweep_dir
+    assert sweep_dir is not None
+    try:
+        prepare_dir(sweep_dir)
+    except RunDirError as exc:
+        raise ConfigError(str(exc)) from exc
+    if any(sweep_dir.iterdir()):
+        raise ConfigError(
+            f"sweep dir {sweep_dir} is not empty: it holds an earlier sweep; choose another "
+            "hydra.sweep.dir"
+        )
+    return Preflight([*line.overrides, f"hydra.sweep.dir={sweep_dir}"], sweep_dir=sweep_dir)
+
+
+# ----- running ------------------------------------------------------------------------------
+def _raise_interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def install_signal_handlers() -> None:
+    """SIGTERM (what Slurm sends) behaves like Ctrl-C."""
+    signal.signal(signal.SIGTERM, _raise_interrupt)
+
+
+def run_job(cfg: DictConfig) -> Any:
+    """Hydra's task function: run one job in its claimed directory, recording its status."""
+    from hydra.core.hydra_config import HydraConfig
+    from hydra.types import RunMode
+
+    hydra_cfg = HydraConfig.get()
+    run_dir = Path(hydra_cfg.runtime.output_dir)
+    multirun = hydra_cfg.mode == RunMode.MULTIRUN
+    module = experiment_module(cfg)
+    if multirun:
+        reset_process_run_id()
+        held = claim(
+            run_dir,
+            job_config(cfg),
+            str(hydra_cfg.runtime.choices.get("experiment")),
+            int(cfg.seed),
+            list(hydra_cfg.overrides.task),
+            hydra_files=(hydra_cfg.output_subdir or ".hydra", f"{hydra_cfg.job.name}.log"),
+        )
+    else:
+        assert _PREFLIGHT is not None and _PREFLIGHT.claim is not None
+        held = _PREFLIGHT.claim
+    ctx = RunContext(run_dir, held.run_id, int(cfg.seed), bool(cfg.resume))
+    install_signal_handlers()
+    try:
+        summary = module.run(cfg, ctx)
+    except RunInterrupted as exc:
+        held.set_status("interrupted", message=str(exc))
+        if multirun:
+            raise KeyboardInterrupt(str(exc)) from exc
+        print(f"{exc}", file=sys.stderr)
+        sys.exit(EXIT_INTERRUPTED)
+    except KeyboardInterrupt:
+        message = f"interrupted; partial results in {run_dir}"
+        held.set_status("interrupted", message=message)
+        if multirun:
+            raise
+        print(message, file=sys.stderr)
+        sys.exit(EXIT_INTERRUPTED)
+    except (ValueError, OSError) as exc:
+        # Configuration problems found at run time, corrupt files, a full disk: one line
+        # on stderr; the traceback goes to the run's log.
+        message = _failure_line(exc, run_dir)
+        log.error("run failed: %s", message, exc_info=True)
+        held.set_status("failed", message=message)
+        if multirun:
+            return None
+        print(f"error: {message}", file=sys.stderr)
+        sys.exit(1)
+    except Exception as exc:
+        held.set_status("failed", message=f"{type(exc).__name__}: {exc}")
+        if multirun:
+            log.exception("job failed")
+            return None
+        raise
+    finally:
+        held.release()
+    held.set_status("finished", finished=time.strftime("%Y-%m-%dT%H:%M:%S"))
+    value = summary.get("solve_rate") if isinstance(summary, dict) else None
+    return float(value) if isinstance(value, int | float) else None
+
+
+def _failure_line(exc: BaseException, run_dir: Path) -> str:
+    if isinstance(exc, OSError) and exc.errno == 28:
+        return f"disk full while writing {exc.filename or run_dir}"
+    if isinstance(exc, OSError):
+        return f"cannot write {exc.filename or run_dir}: {exc.strerror}"
+    return str(exc)
+
+
+def sweep_report(sweep_dir: Path) -> tuple[int, list[str]]:
+    """(number of jobs, one line per job that did not finish) of a finished sweep."""
+    jobs = sorted(p for p in sweep_dir.iterdir() if p.is_dir() and (p / "run.json").exists())
+    bad = []
+    for job in jobs:
+        status = read_status(job) or {}
+        if status.get("status") != "finished":
+            bad.append(f"{job.name}: {status.get('status')} ({status.get('message', '')})")
+    return len(jobs), bad
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    """`python -m tamp_ll.run`: preflight, then Hydra."""
+    global _PREFLIGHT
+    argv = list(sys.argv[1:] if argv is None else argv)
+    os.environ.setdefault("WANDB_MODE", "offline")
+    from tamp_ll.experiments.settings import register_schemas
+
+    register_schemas()
+    line = parse_command_line(argv)
+    if not line.info_only:
+        try:
+            _PREFLIGHT = preflight(line)
+        except ConfigError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            sys.exit(EXIT_BAD_INPUT)
+        except KeyboardInterrupt:
+            print("interrupted before the run started", file=sys.stderr)
+            sys.exit(EXIT_INTERRUPTED)
+        flags = [a for a in argv if a not in line.overrides]
+        sys.argv = [sys.argv[0], *flags, *_PREFLIGHT.argv]
+    from tamp_ll.run import hydra_entry
+
+    hydra_entry()
+    if _PREFLIGHT is not None and _PREFLIGHT.sweep_dir is not None:
+        total, bad = sweep_report(_PREFLIGHT.sweep_dir)
+        if bad:
+            print(f"multirun: {len(bad)} of {total} jobs did not finish:", file=sys.stderr)
+            for line_ in bad:
+                print(f"  {line_}", file=sys.stderr)
+            sys.exit(1)

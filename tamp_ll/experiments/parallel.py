@@ -1,0 +1,172 @@
+"""Planning many independent problems, in this process or in worker processes (joblib/loky).
+
+A `PlanRecipe` is everything a worker needs to rebuild the domain, the sampler (with the
+bank's weights) and the planner; every problem's task and planner generators come from
+(seed, stream, index). Workers run exactly the code the in-process path runs, so metrics are
+identical for any worker count (timings aside).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import pickle
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from tamp_ll.core.interfaces import Domain, Sampler
+from tamp_ll.core.seeding import problem_rngs
+from tamp_ll.learning.records import TransitionRecord, records_from_result
+from tamp_ll.planning.sesame import PlannerConfig, PlanResult, SeSamEPlanner
+
+CHUNKS_PER_WORKER = 4  # smaller batches balance problems of very different cost
+
+
+@dataclass(frozen=True)
+class PlanRecipe:
+    """How to build (domain, sampler, planner) for a batch of problems, picklable."""
+
+    domain: dict[str, Any]  # resolved domain config (`_target_` ...)
+    sampler: dict[str, Any]  # resolved sampler config
+    planner: dict[str, Any]  # PlannerConfig fields
+    bank_state: dict[str, Any] | None = None  # ModelBank.state() for learned samplers
+    member: str | None = None  # plan this member's problems of a suite domain
+    record_transitions: bool = False  # return transition records (features, aux) too
+    include_failures: bool = True
+    max_other_records: int | None = None
+    torch_threads: int | None = 1
+    token: str = field(default="", compare=False)
+
+    def with_token(self) -> PlanRecipe:
+        """The recipe with a content hash, so workers rebuild only when it changes."""
+        digest = hashlib.sha256(pickle.dumps(self, protocol=4)).hexdigest()[:16]
+        return PlanRecipe(**{**self.__dict__, "token": digest})
+
+
+@dataclass
+class ProblemOutcome:
+    """One planned problem: its metrics record and (optionally) its transition records."""
+
+    index: int
+    domain: str
+    record: dict[str, Any]
+    transitions: list[TransitionRecord]
+
+
+@dataclass
+class Built:
+    """A recipe's live objects."""
+
+    domain: Domain
+    sampler: Sampler
+    planner: SeSamEPlanner
+
+
+_BUILT: dict[str, Built] = {}
+
+
+def build(recipe: PlanRecipe) -> Built:
+    """The (cached) domain, sampler and planner of a recipe in this process."""
+    built = _BUILT.get(recipe.token) if recipe.token else None
+    if built is not None:
+        return built
+    from tamp_ll.experiments.common import build_domain, build_sampler
+    from tamp_ll.models.bank import ModelBank
+
+    domain = build_domain(recipe.domain)
+    bank = ModelBank.from_state(recipe.bank_state) if recipe.bank_state is not None else None
+    kwargs = {"bank": bank} if bank is not None else {}
+    sampler = build_sampler(recipe.sampler, domain, **kwargs)
+    built = Built(domain, sampler, SeSamEPlanner(domain, PlannerConfig(**recipe.planner)))
+    if recipe.token:
+        _BUILT.clear()  # one recipe at a time per process: old banks are dropped
+        _BUILT[recipe.token] = built
+    return built
+
+
+def plan_one(
+    built: Built, recipe: PlanRecipe, seed: int, stream: int, index: int
+) -> tuple[ProblemOutcome, PlanResult, Any]:
+    """Plan problem `index` of a stream; returns the outcome, the result and the task."""
+    from tamp_ll.experiments.common import problem_record
+
+    task_rng, plan_rng = problem_rngs(seed, index, stream)
+    domain = built.domain
+    if recipe.member is not None:
+        task = domain.sample_task_from(recipe.member, task_rng)
+    else:
+        task = domain.sample_task(task_rng)
+    result = built.planner.solve(task, built.sampler, plan_rng)
+    name = task.domain or domain.name
+    transitions: list[TransitionRecord] = []
+    if recipe.record_transitions:
+        keep_rng = np.random.default_rng([seed, stream, index, 2])
+        transitions = records_from_result(
+            domain,
+            task,
+            result,
+            recipe.include_failures,
+            recipe.max_other_records,
+            keep_rng,
+            problem=index,
+        )
+    outcome = ProblemOutcome(index, name, problem_record(index, name, result), transitions)
+    return outcome, result, task
+
+
+def _plan_batch(
+    recipe: PlanRecipe, seed: int, stream: int, indices: Sequence[int]
+) -> list[ProblemOutcome]:
+    if recipe.torch_threads:
+        import torch
+
+        torch.set_num_threads(int(recipe.torch_threads))
+    built = build(recipe)
+    return [plan_one(built, recipe, seed, stream, i)[0] for i in indices]
+
+
+def _batches(indices: Sequence[int], workers: int) -> list[list[int]]:
+    size = max(1, -(-len(indices) // (workers * CHUNKS_PER_WORKER)))
+    return [list(indices[i : i + size]) for i in range(0, len(indices), size)]
+
+
+def plan_indices(
+    recipe: PlanRecipe,
+    seed: int,
+    stream: int,
+    indices: Sequence[int],
+    workers: int = 1,
+    on_outcome: Callable[[ProblemOutcome], None] | None = None,
+) -> list[ProblemOutcome]:
+    """Plan the problems `indices` of a stream, in order of index.
+
+    `on_outcome` is called in index order as soon as every earlier problem is done, so a
+    caller can write results as they come (and keep them if interrupted).
+    """
+    recipe = recipe.with_token()
+    indices = list(indices)
+    outcomes: list[ProblemOutcome] = []
+
+    def emit(batch: list[ProblemOutcome]) -> None:
+        for outcome in batch:
+            outcomes.append(outcome)
+            if on_outcome is not None:
+                on_outcome(outcome)
+
+    if workers <= 1 or len(indices) <= 1:
+        built = build(recipe)
+        for index in indices:
+            emit([plan_one(built, recipe, seed, stream, index)[0]])
+        return outcomes
+    from joblib import Parallel, delayed
+
+    batches = _batches(indices, workers)
+    runner = Parallel(n_jobs=workers, backend="loky", return_as="generator")
+    results: Iterator[list[ProblemOutcome]] = runner(
+        delayed(_plan_batch)(recipe, seed, stream, batch) for batch in batches
+    )
+    for batch in results:  # the generator yields in submission order
+        emit(batch)
+    return outcomes

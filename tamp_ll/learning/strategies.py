@@ -1,0 +1,176 @@
+"""Update strategies of the lifelong stream as Lightning DataModules (config group `strategy`).
+
+After each cycle every model whose key received new positives is updated from the data of
+that cycle (*new*) and of the cycles before (*old*):
+
+- `finetune`: from the previous weights and Adam state, on the new data only, `epochs`;
+- `retrain`: fresh weights and optimizer, input ranges refitted, on old + new, `epochs`;
+- `replay`: from the previous weights and Adam state, `replay_epochs`; every step sums the
+  loss of one minibatch of new and one of old data (1:1 whatever their sizes). A bounded
+  `buffer_size` keeps a reservoir sample of the old data instead of all of it.
+
+A model that did not exist before is fitted from scratch (on old + new, `epochs`) under every
+strategy. Every DataModule yields pre-batched tensors (no per-sample DataLoader).
+"""
+
+from __future__ import annotations
+
+import zlib
+from dataclasses import dataclass
+from typing import ClassVar
+
+import lightning as L
+import numpy as np
+import torch
+
+from tamp_ll.models.fitting import BalancedLoader, PreBatchedLoader, Tensors
+
+
+def concat(first: Tensors | None, second: Tensors) -> Tensors:
+    """Row-wise concatenation of two tensor sets (the first may be None)."""
+    if first is None:
+        return second
+    return tuple(torch.cat([a, b]) for a, b in zip(first, second, strict=True))
+
+
+class PreBatchedDataModule(L.LightningDataModule):
+    """One set of in-memory tensors, shuffled and sliced into minibatches every epoch."""
+
+    def __init__(self, tensors: Tensors, batch_size: int, seed: int) -> None:
+        super().__init__()
+        self.loader = PreBatchedLoader(tensors, batch_size, seed)
+
+    def train_dataloader(self) -> PreBatchedLoader:
+        """The pre-batched loader."""
+        return self.loader
+
+
+class FinetuneDataModule(PreBatchedDataModule):
+    """`finetune`: the new cycle's data only."""
+
+    def __init__(self, new: Tensors, batch_size: int, seed: int) -> None:
+        super().__init__(new, batch_size, seed)
+
+
+class RetrainDataModule(PreBatchedDataModule):
+    """`retrain` (and every fit from scratch): old and new data as one set."""
+
+    def __init__(self, new: Tensors, old: Tensors | None, batch_size: int, seed: int) -> None:
+        super().__init__(concat(old, new), batch_size, seed)
+
+
+class ReplayDataModule(L.LightningDataModule):
+    """`replay`: each step is one minibatch of old and one of new data, weighted 1:1."""
+
+    def __init__(self, new: Tensors, old: Tensors, batch_size: int, seed: int) -> None:
+        super().__init__()
+        self.loader = BalancedLoader(old, new, batch_size, seed)
+
+    def train_dataloader(self) -> BalancedLoader:
+        """The balanced (old, new) loader."""
+        return self.loader
+
+
+def reservoir_indices(num_rows: int, capacity: int, seed: int, name: str) -> np.ndarray:
+    """Which of `num_rows` rows (in stream order) a reservoir of `capacity` holds.
+
+    Algorithm R with a generator seeded by (seed, name): a pure function of the row count,
+    so a resumed run rebuilds exactly the buffer an uninterrupted one had.
+    """
+    if num_rows <= capacity:
+        return np.arange(num_rows)
+    rng = np.random.default_rng([seed, zlib.crc32(name.encode())])
+    slots = np.arange(capacity)
+    draws = rng.integers(0, np.arange(capacity, num_rows) + 1)
+    for row, slot in zip(range(capacity, num_rows), draws, strict=True):
+        if slot < capacity:
+            slots[slot] = row
+    return np.sort(slots)
+
+
+@dataclass(frozen=True)
+class UpdateStrategy:
+    """How a model that already exists is updated from a cycle's new and old data."""
+
+    name: ClassVar[str] = ""
+    warm_start: ClassVar[bool] = True  # keep weights and Adam state
+    refit_ranges: ClassVar[bool] = False  # refit the input / target ranges
+    uses_old: ClassVar[bool] = True  # reads the data of earlier cycles
+    replay_length: ClassVar[bool] = False  # `replay_epochs` instead of `epochs`
+    buffer_size: int | None = None
+
+    def __post_init__(self) -> None:
+        if self.buffer_size is not None and (
+            not isinstance(self.buffer_size, int) or self.buffer_size <= 0
+        ):
+            raise ValueError(
+                f"strategy.buffer_size must be a positive integer or null, got {self.buffer_size!r}"
+            )
+
+    def epochs(self, full: int, replay: int) -> int:
+        """Epochs of an update of an existing model."""
+        return replay if self.replay_length else full
+
+    def old_rows(self, num_rows: int, seed: int, name: str) -> np.ndarray:
+        """Indices of the old rows an update sees (all, or a reservoir sample)."""
+        if self.buffer_size is None:
+            return np.arange(num_rows)
+        return reservoir_indices(num_rows, self.buffer_size, seed, name)
+
+    def datamodule(
+        self, new: Tensors, old: Tensors | None, batch_size: int, seed: int
+    ) -> L.LightningDataModule:
+        """The data of one update of an existing model."""
+        raise NotImplementedError
+
+    @staticmethod
+    def scratch_datamodule(
+        new: Tensors, old: Tensors | None, batch_size: int, seed: int
+    ) -> L.LightningDataModule:
+        """The data of a fit from scratch: everything so far."""
+        return RetrainDataModule(new, old, batch_size, seed)
+
+
+@dataclass(frozen=True)
+class FinetuneStrategy(UpdateStrategy):
+    """Continue training on the new data only (forgets, as the paper shows)."""
+
+    name: ClassVar[str] = "finetune"
+    uses_old: ClassVar[bool] = False
+
+    def datamodule(
+        self, new: Tensors, old: Tensors | None, batch_size: int, seed: int
+    ) -> L.LightningDataModule:
+        """New data only."""
+        return FinetuneDataModule(new, batch_size, seed)
+
+
+@dataclass(frozen=True)
+class RetrainStrategy(UpdateStrategy):
+    """Fresh weights on all data so far (the expensive upper bound)."""
+
+    name: ClassVar[str] = "retrain"
+    warm_start: ClassVar[bool] = False
+    refit_ranges: ClassVar[bool] = True
+
+    def datamodule(
+        self, new: Tensors, old: Tensors | None, batch_size: int, seed: int
+    ) -> L.LightningDataModule:
+        """Old and new data as one set."""
+        return RetrainDataModule(new, old, batch_size, seed)
+
+
+@dataclass(frozen=True)
+class ReplayStrategy(UpdateStrategy):
+    """Continue training on balanced old / new minibatches (the paper's best)."""
+
+    name: ClassVar[str] = "replay"
+    replay_length: ClassVar[bool] = True
+
+    def datamodule(
+        self, new: Tensors, old: Tensors | None, batch_size: int, seed: int
+    ) -> L.LightningDataModule:
+        """Balanced (old, new) minibatches; new data alone while there is no old data."""
+        if old is None or old[0].shape[0] == 0:
+            return FinetuneDataModule(new, batch_size, seed)
+        return ReplayDataModule(new, old, batch_size, seed)

@@ -1,0 +1,324 @@
+"""Fitting and updating the bank's models from transition data with an update strategy."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from tamp_ll.core.structs import Controller
+from tamp_ll.learning.dataset import TransitionDataset
+from tamp_ll.learning.strategies import RetrainStrategy, UpdateStrategy
+from tamp_ll.models.bank import ControllerSchema, ModelBank, ModelSpec
+from tamp_ll.models.config import TrainerSettings
+from tamp_ll.models.diffusion import DiffusionModel
+from tamp_ll.models.fitting import seeded_init
+from tamp_ll.models.nsrt import NSRTModel
+
+Arrays = dict[str, np.ndarray]
+SCRATCH = RetrainStrategy()  # offline fits: fresh models on all data
+
+
+@dataclass(frozen=True)
+class ModelUpdate:
+    """What one model's update did (a `cycles.jsonl` entry)."""
+
+    model: str  # "kind:key"
+    fresh: bool  # fitted from scratch (new model, or retrain)
+    new_records: int
+    old_records: int
+    epochs: int
+    steps: int
+    seconds: float
+
+
+def keys_with_data(data: TransitionDataset, spec: ModelSpec, field: str) -> list[str]:
+    """The model keys of a table that have at least one record passing `field`."""
+    if spec.pooling == "specialized":
+        return [k for k in data.keys if data.count(k, field) > 0]
+    return [c for c in data.controllers if sum(data.count(k, field) for k in data.keys_of(c)) > 0]
+
+
+def _select(data: TransitionDataset | None, spec: ModelSpec, key: str, field: str) -> Arrays | None:
+    """A table key's arrays passing a filter (None where the dataset has none)."""
+    if data is None:
+        return None
+    try:
+        arrays = (
+            data.select(key, field)
+            if spec.pooling == "specialized"
+            else data.select_generic(key, field)
+        )
+    except KeyError:
+        return None
+    return arrays if len(arrays["x"]) else None
+
+
+def _controller_of(data: TransitionDataset, spec: ModelSpec, key: str) -> str:
+    return data.controller_of[key] if spec.pooling == "specialized" else key
+
+
+def aux_target(spec: ModelSpec, arrays: Arrays) -> np.ndarray:
+    """What the model's aux head learns to predict."""
+    if spec.aux == "geometric":
+        return arrays["z"]
+    if spec.aux == "reconstruction":
+        return arrays["x"]
+    if spec.aux == "distance":
+        return arrays["z"][:, :1] if "distance" not in arrays else arrays["distance"][:, None]
+    raise ValueError(f"unknown aux target {spec.aux}")
+
+
+def _merge(*arrays: Arrays | None) -> Arrays:
+    """Row-wise concatenation of the sets that are not None (in order)."""
+    parts = [a for a in arrays if a is not None]
+    return {f: np.concatenate([p[f] for p in parts]) for f in parts[0]}
+
+
+def _rows(arrays: Arrays, index: np.ndarray) -> Arrays:
+    return {f: v[index] for f, v in arrays.items()}
+
+
+def update_bank(
+    bank: ModelBank,
+    new: TransitionDataset,
+    old: TransitionDataset | None,
+    specs: Sequence[ModelSpec],
+    controllers: Mapping[str, Controller],
+    strategy: UpdateStrategy = SCRATCH,
+    positives: str = "positive",
+    trainer: TrainerSettings | None = None,
+    salt: str = "",
+) -> list[ModelUpdate]:
+    """Update (or create) every model of `specs` whose key has new positives.
+
+    `controllers` maps controller keys to controllers (parameter boxes); `positives` is the
+    record filter the samplers learn from (`positive` includes partial plans, `success` not);
+    `salt` varies the fit seeds between updates of a stream (empty for offline fits).
+    """
+    reports: list[ModelUpdate] = []
+    for spec in specs:
+        for key in keys_with_data(new, spec, positives):
+            controller_key = new.controller_of[key] if spec.pooling == "specialized" else key
+            controller = controllers[controller_key]
+            _register(bank, new, controller_key, controller, spec, key, positives)
+            start = time.perf_counter()
+            update = _update_nsrt if spec.family == "nsrt" else _update_diffusion
+            report = update(
+                bank, spec, key, new, old, controller, strategy, positives, trainer, salt
+            )
+            reports.append(
+                ModelUpdate(**{**report.__dict__, "seconds": time.perf_counter() - start})
+            )
+    return reports
+
+
+def _register(
+    bank: ModelBank,
+    data: TransitionDataset,
+    controller_key: str,
+    controller: Controller,
+    spec: ModelSpec,
+    key: str,
+    positives: str,
+) -> None:
+    """Record the controller's schema and the domains of the data (conflicts are errors)."""
+    arrays = _select(data, spec, key, positives)
+    assert arrays is not None
+    schema = ControllerSchema(
+        tuple(controller.param_names),
+        tuple(float(v) for v in controller.low),
+        tuple(float(v) for v in controller.high),
+        tuple(data.feature_names.get(controller_key, ())),
+        int(arrays["z"].shape[1]),
+    )
+    for domain in sorted(set(arrays["domain"].tolist())):
+        bank.register(domain, controller_key, schema)
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """Which data one model update reads and how long it trains."""
+
+    fresh: bool
+    new: Arrays
+    old: Arrays | None  # None: no old data in this update
+    epochs_full: bool  # `epochs` (True) or the strategy's update length
+
+
+def _plan(
+    bank: ModelBank,
+    spec: ModelSpec,
+    key: str,
+    new: TransitionDataset,
+    old: TransitionDataset | None,
+    strategy: UpdateStrategy,
+    positives: str,
+) -> _Plan:
+    """A new model is fitted from scratch on everything; an existing one per the strategy."""
+    new_rows = _select(new, spec, key, positives)
+    assert new_rows is not None
+    old_rows = _select(old, spec, key, positives)
+    if bank.get(spec.kind, key) is None:
+        return _Plan(True, new_rows, old_rows, True)
+    if old_rows is not None and strategy.uses_old:
+        index = strategy.old_rows(len(old_rows["x"]), bank.seed, f"{spec.kind}:{key}")
+        old_rows = _rows(old_rows, index)
+    else:
+        old_rows = None
+    return _Plan(not strategy.warm_start, new_rows, old_rows, not strategy.warm_start)
+
+
+def _fit_seed(bank: ModelBank, kind: str, key: str, salt: str) -> int:
+    return bank.model_seed(kind, f"{key}@{salt}" if salt else key)
+
+
+def _num(rows: Arrays | None) -> int:
+    return 0 if rows is None else len(rows["x"])
+
+
+def _update_diffusion(
+    bank: ModelBank,
+    spec: ModelSpec,
+    key: str,
+    new: TransitionDataset,
+    old: TransitionDataset | None,
+    controller: Controller,
+    strategy: UpdateStrategy,
+    positives: str,
+    trainer: TrainerSettings | None,
+    salt: str,
+) -> ModelUpdate:
+    kind, config = spec.kind, bank.config
+    plan = _plan(bank, spec, key, new, old, strategy, positives)
+    seed = _fit_seed(bank, kind, key, salt)
+    model = bank.get(kind, key)
+    if plan.fresh:
+        model = seeded_init(
+            seed,
+            DiffusionModel,
+            x_dim=plan.new["x"].shape[1],
+            phi_dim=controller.dim,
+            z_dim=aux_target(spec, plan.new).shape[1],
+            param_low=list(controller.low),
+            param_high=list(controller.high),
+            config=bank.model_config,
+        )
+        everything = _merge(plan.old, plan.new)
+        model.fit_ranges(everything["x"], aux_target(spec, everything))
+    assert isinstance(model, DiffusionModel)
+
+    def tensors(rows: Arrays | None):  # noqa: ANN202 - scaled tensor triple or None
+        if rows is None:
+            return None
+        return model.training_tensors(rows["x"], rows["phi"], aux_target(spec, rows))
+
+    if plan.fresh:
+        datamodule = strategy.scratch_datamodule(
+            tensors(plan.new), tensors(plan.old), config.batch_size, seed
+        )
+        epochs = config.epochs
+    else:
+        datamodule = strategy.datamodule(
+            tensors(plan.new), tensors(plan.old), config.batch_size, seed
+        )
+        epochs = strategy.epochs(config.epochs, config.replay_epochs)
+    steps = model.fit(datamodule, epochs, seed, trainer)
+    bank.put(kind, key, model)
+    bank.data_counts[f"{kind}:{key}"] = _num(plan.new) + _num(_select(old, spec, key, positives))
+    return ModelUpdate(
+        f"{kind}:{key}", plan.fresh, _num(plan.new), _num(plan.old), epochs, steps, 0.0
+    )
+
+
+def _negatives(
+    rng: np.random.Generator, negatives: Arrays | None, num_positives: int, per_positive: int
+) -> Arrays | None:
+    """At most `per_positive` failed samples per success, at random."""
+    if negatives is None:
+        return None
+    keep = min(len(negatives["x"]), per_positive * num_positives)
+    if keep == 0:
+        return None
+    chosen = rng.choice(len(negatives["x"]), size=keep, replace=False)
+    return _rows(negatives, chosen)
+
+
+def _update_nsrt(
+    bank: ModelBank,
+    spec: ModelSpec,
+    key: str,
+    new: TransitionDataset,
+    old: TransitionDataset | None,
+    controller: Controller,
+    strategy: UpdateStrategy,
+    positives: str,
+    trainer: TrainerSettings | None,
+    salt: str,
+) -> ModelUpdate:
+    """Regressor on successes; classifier on successes vs (subsampled) failed samples."""
+    kind, cfg = spec.kind, bank.nsrt
+    plan = _plan(bank, spec, key, new, old, strategy, positives)
+    seed = _fit_seed(bank, kind, key, salt)
+    rng = np.random.default_rng(seed)
+    new_neg = _select(new, spec, key, "failed")
+    old_neg = _select(old, spec, key, "failed") if plan.old is not None or plan.fresh else None
+    model = bank.get(kind, key)
+    if plan.fresh:
+        model = seeded_init(
+            seed,
+            NSRTModel,
+            plan.new["x"].shape[1],
+            controller.dim,
+            list(controller.low),
+            list(controller.high),
+            bank.nsrt_config,
+        )
+        # Input ranges cover the failed samples too: the classifier reads them.
+        ranged = [r for r in (plan.old, plan.new, old_neg, new_neg) if r is not None]
+        model.fit_ranges(np.concatenate([r["x"] for r in ranged]))
+    assert isinstance(model, NSRTModel)
+    per_positive = cfg.max_negatives_per_positive
+    new_neg = _negatives(rng, new_neg, _num(plan.new), per_positive)
+    old_neg = _negatives(rng, old_neg, _num(plan.old), per_positive)
+
+    def regressor_tensors(rows: Arrays | None):  # noqa: ANN202
+        return None if rows is None else model.regressor_tensors(rows["x"], rows["phi"])
+
+    def classifier_tensors(pos: Arrays | None, neg: Arrays | None):  # noqa: ANN202
+        parts = [(rows, label) for rows, label in ((pos, 1.0), (neg, 0.0)) if rows is not None]
+        if not parts:
+            return None
+        rows = _merge(*(p for p, _ in parts))
+        labels = np.concatenate([np.full(len(p["x"]), label) for p, label in parts])
+        return model.classifier_tensors(rows["x"], rows["phi"], labels)
+
+    build = strategy.scratch_datamodule if plan.fresh else strategy.datamodule
+    regressor_data = build(
+        regressor_tensors(plan.new), regressor_tensors(plan.old), cfg.batch_size, seed
+    )
+    num_neg = _num(new_neg) + _num(old_neg)
+    classifier_data = None
+    if num_neg:
+        classifier_data = build(
+            classifier_tensors(plan.new, new_neg),
+            classifier_tensors(plan.old, old_neg),
+            cfg.batch_size,
+            seed + 1,
+        )
+    if plan.fresh:
+        epochs = (cfg.regressor_epochs, cfg.classifier_epochs)
+    else:
+        epochs = (
+            strategy.epochs(cfg.regressor_epochs, cfg.replay_epochs),
+            strategy.epochs(cfg.classifier_epochs, cfg.replay_epochs),
+        )
+    pos_weight = num_neg / (_num(plan.new) + _num(plan.old))
+    steps = model.fit(regressor_data, classifier_data, epochs, seed, pos_weight, trainer)
+    bank.put(kind, key, model)
+    bank.data_counts[f"{kind}:{key}"] = _num(plan.new) + _num(_select(old, spec, key, positives))
+    return ModelUpdate(
+        f"{kind}:{key}", plan.fresh, _num(plan.new), _num(plan.old), epochs[0], steps, 0.0
+    )

@@ -1,0 +1,1 @@
+"""Learned networks (diffusion, NSRT), their fitting, and the bank that holds them."""

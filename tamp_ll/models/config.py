@@ -1,0 +1,143 @@
+"""Settings of the learned models and their fitting: the `model`, `nsrt` and `trainer` groups.
+
+Plain dataclasses (no torch at import), registered as Hydra structured configs, so a wrong
+type or an unknown key fails at composition and impossible values fail in `__post_init__`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from tamp_ll.core.settings import settings_from
+
+TRAINER_ACCELERATORS = ("cpu", "gpu", "cuda", "auto")
+SAMPLING_METHODS = ("ddpm", "ddim")
+
+
+def _cuda_available() -> bool:
+    import torch
+
+    return bool(torch.cuda.is_available())
+
+
+@dataclass(frozen=True)
+class DiffusionConfig:
+    """Hyperparameters of `conf/model/diffusion.yaml`."""
+
+    hidden_dim: int = 256
+    num_hidden_layers: int = 2
+    num_diffusion_steps: int = 100
+    cosine_s: float = 0.008
+    beta_min: float = 1e-4
+    beta_max: float = 0.9999
+    learning_rate: float = 1e-3
+    batch_size: int = 512
+    epochs: int = 1000
+    replay_epochs: int = 100
+    aux_loss_weight: float = 1.0
+    time_embedding_dim: int | None = None  # None: the feature dimension (at least 8)
+    candidate_batch_size: int = 25
+
+    def __post_init__(self) -> None:
+        positive_ints = (
+            "hidden_dim",
+            "num_hidden_layers",
+            "num_diffusion_steps",
+            "batch_size",
+            "epochs",
+            "replay_epochs",
+            "candidate_batch_size",
+        )
+        for name in positive_ints:
+            value = getattr(self, name)
+            if not isinstance(value, int) or isinstance(value, bool) or value <= 0:
+                raise ValueError(f"model.{name} must be a positive integer, got {value!r}")
+        if self.time_embedding_dim is not None and self.time_embedding_dim <= 0:
+            raise ValueError(
+                f"model.time_embedding_dim must be positive or null, got {self.time_embedding_dim}"
+            )
+        positive_floats = ("learning_rate", "beta_min", "beta_max", "cosine_s")
+        for name in positive_floats:
+            value = getattr(self, name)
+            if not math.isfinite(value) or value <= 0:
+                raise ValueError(f"model.{name} must be a positive finite number, got {value}")
+        if not self.beta_min < self.beta_max < 1.0:
+            raise ValueError(
+                f"model.beta_min < model.beta_max < 1 is needed, "
+                f"got {self.beta_min}, {self.beta_max}"
+            )
+        if not math.isfinite(self.aux_loss_weight) or self.aux_loss_weight < 0:
+            raise ValueError(f"model.aux_loss_weight must be >= 0, got {self.aux_loss_weight}")
+
+    @classmethod
+    def from_dict(cls, values: dict[str, Any]) -> DiffusionConfig:
+        """Build from a config mapping, naming any unknown or impossible value."""
+        return settings_from(cls, values, "model")
+
+
+@dataclass(frozen=True)
+class NSRTConfig:
+    """Hyperparameters of the NSRT baseline (`sampler=nsrt`)."""
+
+    hidden_dim: int = 256
+    num_hidden_layers: int = 2
+    learning_rate: float = 1e-3
+    batch_size: int = 512
+    regressor_epochs: int = 1000
+    classifier_epochs: int = 300
+    replay_epochs: int = 100  # a replay update of the regressor or the classifier
+    max_rejection_tries: int = 100
+    max_negatives_per_positive: int = 4  # failed samples kept per success, at random
+    min_log_variance: float = -10.0
+
+    def __post_init__(self) -> None:
+        positive_ints = (
+            "hidden_dim",
+            "num_hidden_layers",
+            "batch_size",
+            "regressor_epochs",
+            "classifier_epochs",
+            "replay_epochs",
+            "max_rejection_tries",
+        )
+        for name in positive_ints:
+            value = getattr(self, name)
+            if not isinstance(value, int) or isinstance(value, bool) or value <= 0:
+                raise ValueError(f"nsrt.{name} must be a positive integer, got {value!r}")
+        if (
+            not isinstance(self.max_negatives_per_positive, int)
+            or self.max_negatives_per_positive < 0
+        ):
+            raise ValueError(
+                "nsrt.max_negatives_per_positive must be a non-negative integer, "
+                f"got {self.max_negatives_per_positive!r}"
+            )
+        if not math.isfinite(self.learning_rate) or self.learning_rate <= 0:
+            raise ValueError(f"nsrt.learning_rate must be positive, got {self.learning_rate}")
+
+    @classmethod
+    def from_dict(cls, values: dict[str, Any]) -> NSRTConfig:
+        """Build from a config mapping, naming any unknown or impossible value."""
+        return settings_from(cls, values, "nsrt")
+
+
+@dataclass(frozen=True)
+class TrainerSettings:
+    """The `trainer` config group: where and how models are fitted."""
+
+    accelerator: str = "cpu"
+    devices: int = 1
+    precision: str = "32-true"
+
+    def __post_init__(self) -> None:
+        if self.accelerator not in TRAINER_ACCELERATORS:
+            raise ValueError(
+                f"unknown trainer.accelerator '{self.accelerator}' "
+                f"(choose from: {', '.join(TRAINER_ACCELERATORS)})"
+            )
+        if not isinstance(self.devices, int) or isinstance(self.devices, bool) or self.devices < 1:
+            raise ValueError(f"trainer.devices must be a positive integer, got {self.devices!r}")
+        if self.accelerator in ("gpu", "cuda") and not _cuda_available():
+            raise ValueError("trainer=gpu needs CUDA, but torch.cuda.is_available() is False")

@@ -1,0 +1,102 @@
+"""The mixture of specialized, generic and base samplers, weighted per call."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from tamp_ll.core.interfaces import Domain
+from tamp_ll.core.keys import generic_key, specialized_key
+from tamp_ll.core.structs import GroundOperator, State
+from tamp_ll.models.bank import GENERIC, SPECIALIZED, CheckpointError, ModelBank, ModelSpec
+from tamp_ll.samplers.base import LearnedSampler
+from tamp_ll.samplers.weighting import Candidate, GeometricWeighting, MixtureCall, Weighting
+
+# An untrained specialized model (a type never seen): fixed 0.5 generic + 0.5 base.
+UNKNOWN_TYPE_GENERIC_WEIGHT = 0.5
+
+
+class MixtureSampler(LearnedSampler):
+    """`sampler=mixture|cd_mixture`: one component chosen per call by `weighting`.
+
+    Per call each trained learned component proposes one candidate; the weighting turns the
+    candidates into weights (the base sampler always a component) and the chosen
+    component's candidate is returned (the base draws a fresh sample). With no specialized
+    model for the operator's types the weights are fixed: 0.5 generic, 0.5 base.
+    """
+
+    def __init__(
+        self,
+        domain: Domain,
+        weighting: Weighting | None = None,
+        checkpoint: str | None = None,
+        bank: ModelBank | None = None,
+        base_sampler: str = "auto",
+        candidate_batch_size: int | None = None,
+        training_scope: str | None = None,
+    ) -> None:
+        self.weighting = weighting if weighting is not None else GeometricWeighting()
+        pooled = (SPECIALIZED, GENERIC)
+        self.specs = tuple(ModelSpec(s.pooling, aux=self.weighting.aux) for s in pooled)
+        self.last_weights: dict[str, float] = {}
+        super().__init__(
+            domain, checkpoint, bank, base_sampler, candidate_batch_size, training_scope
+        )
+
+    def required_models(self) -> tuple[ModelSpec, ...]:
+        """Specialized and generic tables (of the weighting's aux target)."""
+        return self.specs
+
+    def attach(self, bank: ModelBank) -> None:
+        """Attach a bank; aux-error weightings need its aux normalization."""
+        if self.weighting.aux == "geometric":
+            missing = sorted(k for k in bank.schemas if k not in bank.aux_norm)
+            if missing:
+                raise CheckpointError(
+                    f"bank has no aux normalization for {', '.join(missing)}; it is estimated "
+                    "when the bank is trained (experiment=offline) or by experiment=aux_norm"
+                )
+        super().attach(bank)
+
+    def sample_with_cost(
+        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+    ) -> tuple[np.ndarray, str, int]:
+        """Params, the component that produced them and the samples spent."""
+        bank = self.require_bank()
+        spec_table, gen_table = self.specs
+        controller = generic_key(self.domain, ground_op)
+        keys = {
+            SPECIALIZED.pooling: (spec_table.kind, specialized_key(self.domain, ground_op)),
+            GENERIC.pooling: (gen_table.kind, controller),
+        }
+        models = {name: bank.get(kind, key) for name, (kind, key) in keys.items()}
+        x = self.domain.features(state, ground_op.objects)
+        base = self.base.source if hasattr(self.base, "source") else "base"
+        if models[SPECIALIZED.pooling] is None:
+            generic = models[GENERIC.pooling]
+            if generic is not None and rng.random() < UNKNOWN_TYPE_GENERIC_WEIGHT:
+                self.last_weights = {GENERIC.pooling: UNKNOWN_TYPE_GENERIC_WEIGHT, base: 0.5}
+                kind, key = keys[GENERIC.pooling]
+                return self.cache.draw(kind, key, generic, x, rng)[0], GENERIC.pooling, 1
+            self.last_weights = (
+                {GENERIC.pooling: 0.5, base: 0.5} if generic is not None else {base: 1.0}
+            )
+            return self.base_draw(state, ground_op, rng)
+        candidates: dict[str, Candidate] = {}
+        for name, model in models.items():
+            if model is None:
+                continue
+            kind, key = keys[name]
+            candidates[name] = Candidate(*self.cache.draw(kind, key, model, x, rng))
+        call = MixtureCall(
+            self.domain, state, ground_op, x, candidates, base, bank.aux_norm.get(controller)
+        )
+        self.last_weights = weights = self.weighting.weights(call)
+        names = list(weights)
+        choice = names[int(rng.choice(len(names), p=np.array([weights[n] for n in names])))]
+        if choice == base:
+            return self.base_draw(state, ground_op, rng)
+        return candidates[choice].params, choice, 1
+
+    def describe(self) -> dict[str, object]:
+        """Method, models, base sampler and weighting, for logs."""
+        return {**super().describe(), "weighting": self.weighting.describe()}
