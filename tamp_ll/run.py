@@ -2,30 +2,11 @@
 
 from __future__ import annotations
 
-import hydra
-from omegaconf import DictConfig, OmegaConf
+from tamp_ll.config.schema import register_schemas
+from tamp_ll.experiments.launch import main
 
-from tamp_ll.experiments.rundir import process_run_id
-
-# `${run_id:}` in hydra.run.dir / hydra.sweep.dir: a short random id, fixed per process.
-if not OmegaConf.has_resolver("run_id"):
-    OmegaConf.register_new_resolver("run_id", lambda: process_run_id())
-
-
-@hydra.main(version_base="1.3", config_path="conf", config_name="config")
-def hydra_entry(cfg: DictConfig) -> float | None:
-    """Hydra's task function (after `launch.main` has validated and claimed the run dir)."""
-    from tamp_ll.experiments.launch import run_job
-
-    return run_job(cfg)
-
-
-def main() -> None:
-    """Validate everything, claim the run directory, then hand over to Hydra."""
-    from tamp_ll.experiments.launch import main as launch_main
-
-    launch_main()
-
+# Schemas and the `${run_id:}` resolver must exist before Hydra composes (joblib workers too).
+register_schemas()
 
 if __name__ == "__main__":
     main()

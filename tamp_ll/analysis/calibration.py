@@ -14,11 +14,27 @@ from dataclasses import dataclass
 from pathlib import Path
 
 PLANAR_ORDER = ("books", "cups", "boxes", "sticks", "blocks")
-# The band the planar domains (and their suite) are calibrated into (docs/planar_suite.md), uniform
-# sampler; other domains (push, lshape) are small on purpose and get no band.
-BANDED_DOMAINS = (*PLANAR_ORDER, "suite_2d")
-SOLVE_RATE_BAND = (0.70, 0.97)
-SAMPLES_BAND = (200.0, 10_000.0)
+HOUSEHOLD_ORDER = (
+    "boxing_books_up_for_storage",
+    "collecting_aluminum_cans",
+    "locking_every_door",
+    "locking_every_window",
+    "organizing_file_cabinet",
+    "polishing_furniture",
+    "putting_leftovers_away",
+    "re_shelving_library_books",
+    "throwing_away_leftovers",
+    "unpacking_suitcase",
+)
+# The bands the domains are calibrated into: planar with the uniform sampler
+# (docs/planar_suite.md), household with the hand-crafted one (docs/household.md). The
+# visualization domains (push, lshape) are small on purpose and get no band.
+PLANAR_BAND = ((0.70, 0.97), (200.0, 10_000.0))  # (solve rate, samples per solved problem)
+HOUSEHOLD_BAND = ((0.50, 0.95), (10.0, 1_000.0))
+BANDS = {
+    **dict.fromkeys((*PLANAR_ORDER, "suite_2d"), PLANAR_BAND),
+    **dict.fromkeys((*HOUSEHOLD_ORDER, "household_suite"), HOUSEHOLD_BAND),
+}
 
 
 @dataclass(frozen=True)
@@ -30,17 +46,20 @@ class CalibrationRow:
     solve_rate: float
     mean_samples_per_solved: float | None
     time_per_problem_s: float | None
+    us_per_simulated_sample: float | None = None
 
     @property
     def in_band(self) -> bool | None:
         """Solve rate and samples per solved both inside the band (None: no band applies)."""
-        if self.domain not in BANDED_DOMAINS:
+        band = BANDS.get(self.domain)
+        if band is None:
             return None
+        (rate_low, rate_high), (samples_low, samples_high) = band
         samples = self.mean_samples_per_solved
         return (
-            SOLVE_RATE_BAND[0] <= self.solve_rate <= SOLVE_RATE_BAND[1]
+            rate_low <= self.solve_rate <= rate_high
             and samples is not None
-            and SAMPLES_BAND[0] <= samples <= SAMPLES_BAND[1]
+            and samples_low <= samples <= samples_high
         )
 
 
@@ -56,9 +75,10 @@ def read_rows(root: Path) -> list[CalibrationRow]:
                 solve_rate=float(summary["solve_rate"]),
                 mean_samples_per_solved=summary.get("mean_samples_per_solved"),
                 time_per_problem_s=summary.get("mean_time_per_problem_s"),
+                us_per_simulated_sample=summary.get("us_per_simulated_sample"),
             )
         )
-    rank = {name: i for i, name in enumerate(PLANAR_ORDER)}
+    rank = {name: i for i, name in enumerate((*PLANAR_ORDER, *HOUSEHOLD_ORDER))}
     return sorted(rows, key=lambda r: (rank.get(r.domain, len(rank)), r.domain))
 
 
@@ -66,18 +86,20 @@ def markdown_table(rows: Sequence[CalibrationRow]) -> str:
     """The calibration table in Markdown."""
     lines = [
         "| domain | problems | solved | mean samples per solved problem "
-        "| wall time per problem (s) | in band |",
-        "|---|---:|---:|---:|---:|:---:|",
+        "| wall time per problem (s) | µs per simulated sample | in band |",
+        "|---|---:|---:|---:|---:|---:|:---:|",
     ]
     for row in rows:
         samples = (
             "-" if row.mean_samples_per_solved is None else f"{row.mean_samples_per_solved:,.0f}"
         )
         seconds = "-" if row.time_per_problem_s is None else f"{row.time_per_problem_s:.3f}"
+        micro = row.us_per_simulated_sample
+        micro_text = "-" if micro is None else f"{micro:,.0f}"
         band = {True: "yes", False: "no", None: "-"}[row.in_band]
         lines.append(
             f"| {row.domain} | {row.num_problems} | {row.solve_rate:.0%} | {samples} "
-            f"| {seconds} | {band} |"
+            f"| {seconds} | {micro_text} | {band} |"
         )
     return "\n".join(lines)
 

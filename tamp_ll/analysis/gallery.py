@@ -1,4 +1,6 @@
-"""Render one seeded problem per planar domain: `python -m tamp_ll.analysis.gallery --out DIR`.
+"""Render one seeded problem per domain: `python -m tamp_ll.analysis.gallery --out DIR`.
+
+`--household` renders the ten household families instead (docs/household/).
 
 Each domain is built from its config file (`conf/domain/<name>.yaml`, the calibrated values),
 and the picture shows problem 0 of `experiment=solve seed=<seed>`: the same initial state.
@@ -10,21 +12,13 @@ import argparse
 from collections.abc import Sequence
 from pathlib import Path
 
-from hydra.utils import instantiate
-from omegaconf import OmegaConf
-
+from tamp_ll.config.loading import load_domain
+from tamp_ll.core.seeding import problem_rngs
 from tamp_ll.domains.planar.render import render_planar
 from tamp_ll.domains.planar.world import PlanarDomain
-from tamp_ll.experiments.common import problem_rngs
 
-CONF_DOMAIN_DIR = Path(__file__).resolve().parents[1] / "conf" / "domain"
 GALLERY_DOMAINS = ("books", "cups", "boxes", "sticks", "blocks", "push", "lshape")
 GALLERY_DPI = 90
-
-
-def load_domain(name: str) -> PlanarDomain:
-    """A planar domain built from its config file."""
-    return instantiate(OmegaConf.load(CONF_DOMAIN_DIR / f"{name}.yaml"))
 
 
 def render_gallery(
@@ -34,9 +28,25 @@ def render_gallery(
     paths = []
     for name in names:
         domain = load_domain(name)
+        assert isinstance(domain, PlanarDomain)
         task = domain.sample_task(problem_rngs(seed, 0)[0])
         path = out / f"{name}.png"
         render_planar(domain, task.init, path, dpi=dpi)
+        paths.append(path)
+    return paths
+
+
+def render_household_gallery(out: Path, seed: int = 0) -> list[Path]:
+    """Write `<out>/<family>.png` of problem 0 of each household family; returns the paths."""
+    from tamp_ll.domains.household.suite import FAMILIES
+
+    paths = []
+    for name in FAMILIES:
+        domain = load_domain(f"household/{name}")
+        task = domain.sample_task(problem_rngs(seed, 0)[0])
+        path = out / f"{name}.png"
+        domain.render(task.init, path)
+        domain.close()
         paths.append(path)
     return paths
 
@@ -48,8 +58,13 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--dpi", type=int, default=GALLERY_DPI)
     parser.add_argument("--domains", nargs="+", default=list(GALLERY_DOMAINS))
+    parser.add_argument("--household", action="store_true", help="the household families")
     args = parser.parse_args(argv)
-    for path in render_gallery(args.out, args.seed, args.domains, args.dpi):
+    if args.household:
+        paths = render_household_gallery(args.out, args.seed)
+    else:
+        paths = render_gallery(args.out, args.seed, args.domains, args.dpi)
+    for path in paths:
         print(path)
 
 

@@ -13,18 +13,18 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
+from tamp_ll.config.loading import (  # noqa: F401 - re-exported for experiments
+    ConfigError,
+    build_domain,
+    instantiate,
+    load_domain,
+    load_option,
+)
 from tamp_ll.core.interfaces import Domain, Sampler
 from tamp_ll.core.seeding import MAX_SEED, problem_rngs
 from tamp_ll.core.settings import settings_from
 from tamp_ll.core.structs import Task
 from tamp_ll.planning.sesame import PlannerConfig, PlannerConfigError, PlanResult, SeSamEPlanner
-
-CONFIG_NAME = "config"
-CONFIG_MODULE = "tamp_ll.conf"
-
-
-class ConfigError(ValueError):
-    """A configuration value that cannot work; reported as one line, exit code 2."""
 
 
 class RunInterrupted(KeyboardInterrupt):
@@ -46,71 +46,7 @@ class RunContext:
         return {"run_id": self.run_id, "seed": self.seed}
 
 
-# ----- config options by name -------------------------------------------------------------
-def load_option(group: str, name: str) -> DictConfig:
-    """The config node of one option of a group (`sampler`, `domain`), by name.
-
-    Composes the primary config with `<group>=<name>`, so options added through Hydra's
-    search path (`hydra.searchpath=[...]`) resolve as they do on the command line.
-    """
-    from hydra import compose, initialize_config_module
-    from hydra.core.global_hydra import GlobalHydra
-    from hydra.core.hydra_config import HydraConfig
-
-    from tamp_ll.experiments.settings import register_schemas
-
-    register_schemas()
-    overrides = [f"{group}={name}"]
-    config_name = CONFIG_NAME
-    if HydraConfig.initialized():
-        hydra_cfg = HydraConfig.get()
-        if hydra_cfg.searchpath:
-            overrides.append(f"hydra.searchpath=[{','.join(hydra_cfg.searchpath)}]")
-        config_name = hydra_cfg.job.config_name or CONFIG_NAME
-    try:
-        if GlobalHydra.instance().is_initialized():
-            cfg = compose(config_name, overrides=overrides)
-        else:
-            with initialize_config_module(CONFIG_MODULE, version_base="1.3"):
-                cfg = compose(config_name, overrides=overrides)
-    except Exception as exc:  # noqa: BLE001 - Hydra raises many types
-        from tamp_ll.experiments.launch import hydra_error_line
-
-        raise ConfigError(hydra_error_line(exc)) from exc
-    node = OmegaConf.select(cfg, group.split("/")[0])
-    return OmegaConf.create(OmegaConf.to_container(node, resolve=True))
-
-
-def load_domain(name: str, **overrides: Any) -> Domain:
-    """A domain built from its config (`conf/domain/<name>.yaml`), with keys overridden."""
-    node = load_option("domain", name)
-    for key, value in overrides.items():
-        node[key] = value
-    return build_domain(node)
-
-
-def instantiate(node: Any, what: str, **kwargs: Any) -> Any:
-    """`hydra.utils.instantiate`, with the constructor's complaint as one ConfigError line."""
-    from hydra.errors import InstantiationException
-    from hydra.utils import instantiate as hydra_instantiate
-
-    try:
-        return hydra_instantiate(node, **kwargs)
-    except InstantiationException as exc:
-        cause = exc.__cause__ if exc.__cause__ is not None else exc
-        message = " ".join(str(cause).split())
-        raise ConfigError(f"bad {what} config: {message}") from exc
-    except (ValueError, TypeError) as exc:
-        raise ConfigError(f"bad {what} config: {' '.join(str(exc).split())}") from exc
-
-
 # ----- building from config ---------------------------------------------------------------
-def build_domain(cfg: DictConfig | dict[str, Any]) -> Domain:
-    """Instantiate a domain node (`cfg.domain`, or a node itself)."""
-    node = cfg.domain if isinstance(cfg, DictConfig) and "domain" in cfg else cfg
-    return instantiate(node, "domain")
-
-
 def build_sampler(node: Any, domain: Domain, **kwargs: Any) -> Sampler:
     """Instantiate a sampler node, handing it the domain when its constructor takes one."""
     import inspect
@@ -263,6 +199,7 @@ def problem_record(index: int, domain_name: str, result: PlanResult) -> dict[str
         "solved": result.solved,
         "num_samples": result.num_samples,
         "num_samples_drawn": result.num_samples_drawn,
+        "num_sampler_calls": len(result.attempts),
         "plan_length": result.plan_length,
         "num_skeletons": result.num_skeletons,
         "failure_reason": result.failure_reason,
@@ -357,6 +294,7 @@ def summarize(records: Iterable[dict[str, Any]], wall_time_s: float) -> dict[str
     time_totals = {p: sum(r["timings"][p] for r in records) for p in phases}
     planning_time = time_totals["total_s"]
     total = sum(r["num_samples"] for r in records)
+    calls = sum(r.get("num_sampler_calls", r["num_samples_drawn"]) for r in records)
     return {
         "num_problems": len(records),
         "num_solved": len(solved),
@@ -373,6 +311,9 @@ def summarize(records: Iterable[dict[str, Any]], wall_time_s: float) -> dict[str
         "wall_time_s": wall_time_s,
         "planning_time_s": planning_time,
         "samples_per_second": drawn / planning_time if planning_time > 0 else None,
+        "us_per_simulated_sample": (
+            1e6 * time_totals["simulation_s"] / calls if calls else None
+        ),
         "time_breakdown_s": {p[:-2]: time_totals[p] for p in phases[:-1]},
         "mean_time_per_problem_s": planning_time / len(records) if records else None,
     }

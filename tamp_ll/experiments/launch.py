@@ -20,21 +20,21 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
+import hydra
 from omegaconf import DictConfig, OmegaConf
 
-from tamp_ll.experiments.common import ConfigError, RunContext, RunInterrupted
+from tamp_ll.config.loading import CONFIG_MODULE, CONFIG_NAME, ConfigError, hydra_error_line
+from tamp_ll.config.run_id import reset_process_run_id
+from tamp_ll.experiments.common import RunContext, RunInterrupted
 from tamp_ll.experiments.rundir import (
     RunClaim,
     RunDirError,
     claim,
     prepare_dir,
     read_status,
-    reset_process_run_id,
 )
 
 log = logging.getLogger(__name__)
-CONFIG_MODULE = "tamp_ll.conf"
-CONFIG_NAME = "config"
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
 # Hydra flags that only print information: hand them to Hydra untouched.
@@ -103,33 +103,6 @@ def parse_command_line(argv: Sequence[str]) -> CommandLine:
 
 
 # ----- composing ------------------------------------------------------------------------
-def hydra_error_line(exc: BaseException) -> str:
-    """One line for an error Hydra or OmegaConf raised while composing."""
-    from hydra.errors import MissingConfigException
-
-    if isinstance(exc, MissingConfigException) and exc.missing_cfg_file and exc.options:
-        group, _, choice = exc.missing_cfg_file.rpartition("/")
-        return f"unknown {group} '{choice}' (choose from: {', '.join(sorted(exc.options))})"
-    cause = exc.__cause__ or exc.__context__
-    text = str(exc)
-    if "Ambiguous value for argument" in text:
-        argument = text.split("'")[1] if "'" in text else text
-        return f"'{argument}' has a comma: add -m to sweep over it, or write a list as key=[a,b]"
-    if "Could not override" in text or "Key '" in text and "not in" in text:
-        key = text.split("'")[1] if "'" in text else text
-        return f"unknown config key '{key}' (add a new key with +{key}=...)"
-    lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
-    lines = [
-        ln
-        for ln in lines
-        if not ln.startswith(("Set the environment", "object_type", "reference_type"))
-    ]
-    if cause is not None and not lines[1:]:
-        extra = [ln.strip() for ln in str(cause).splitlines() if ln.strip()]
-        lines += [ln for ln in extra if not ln.startswith(("object_type", "reference_type"))]
-    return " ".join(lines).replace("    ", " ")
-
-
 @dataclass(frozen=True)
 class ComposedJob:
     """One job's resolved config and where Hydra would write it."""
@@ -146,7 +119,7 @@ def compose_job(line: CommandLine, overrides: Sequence[str]) -> ComposedJob:
     from hydra.core.global_hydra import GlobalHydra
     from hydra.core.hydra_config import HydraConfig
 
-    from tamp_ll.experiments.settings import register_schemas
+    from tamp_ll.config.schema import register_schemas
 
     register_schemas()
     extra = list(overrides)
@@ -341,6 +314,12 @@ def _failure_line(exc: BaseException, run_dir: Path) -> str:
     return str(exc)
 
 
+@hydra.main(version_base="1.3", config_path="../conf", config_name=CONFIG_NAME)
+def hydra_entry(cfg: DictConfig) -> float | None:
+    """Hydra's task function (after `main` has validated and claimed the run dir)."""
+    return run_job(cfg)
+
+
 def sweep_report(sweep_dir: Path) -> tuple[int, list[str]]:
     """(number of jobs, one line per job that did not finish) of a finished sweep."""
     jobs = sorted(p for p in sweep_dir.iterdir() if p.is_dir() and (p / "run.json").exists())
@@ -357,7 +336,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     global _PREFLIGHT
     argv = list(sys.argv[1:] if argv is None else argv)
     os.environ.setdefault("WANDB_MODE", "offline")
-    from tamp_ll.experiments.settings import register_schemas
+    from tamp_ll.config.schema import register_schemas
 
     register_schemas()
     line = parse_command_line(argv)
@@ -372,8 +351,6 @@ def main(argv: Sequence[str] | None = None) -> None:
             sys.exit(EXIT_INTERRUPTED)
         flags = [a for a in argv if a not in line.overrides]
         sys.argv = [sys.argv[0], *flags, *_PREFLIGHT.argv]
-    from tamp_ll.run import hydra_entry
-
     hydra_entry()
     if _PREFLIGHT is not None and _PREFLIGHT.sweep_dir is not None:
         total, bad = sweep_report(_PREFLIGHT.sweep_dir)

@@ -13,12 +13,12 @@ import fcntl
 import hashlib
 import json
 import os
-import secrets
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from tamp_ll.config.run_id import process_run_id
 from tamp_ll.core.io import write_json_atomic
 
 RUN_FILE = "run.json"
@@ -27,25 +27,9 @@ LOCK_FILE = ".lock"
 NON_SEMANTIC_KEYS = ("resume", "progress", "hydra")
 STATUSES = ("running", "finished", "interrupted", "failed")
 
-_PROCESS_RUN_ID: str | None = None
-
 
 class RunDirError(ValueError):
     """A run directory that cannot be used for this run."""
-
-
-def process_run_id() -> str:
-    """A random id for runs started by this process (the `${run_id:}` resolver)."""
-    global _PROCESS_RUN_ID
-    if _PROCESS_RUN_ID is None:
-        _PROCESS_RUN_ID = secrets.token_hex(3)
-    return _PROCESS_RUN_ID
-
-
-def reset_process_run_id() -> None:
-    """Draw a new id for the next run of this process (multirun jobs in one process)."""
-    global _PROCESS_RUN_ID
-    _PROCESS_RUN_ID = None
 
 
 def config_hash(config: dict[str, Any]) -> str:
@@ -132,6 +116,17 @@ def claim(
     """
     path = Path(path)
     prepare_dir(path)
+    ignored = {LOCK_FILE, *hydra_files}
+    if not (path / RUN_FILE).exists():
+        # Someone else's files: refuse without writing anything (not even the lock file).
+        foreign = sorted(p.name for p in path.iterdir() if p.name not in ignored)
+        if foreign:
+            if resume:
+                raise RunDirError(f"resume=true: run dir {path} holds no run to resume")
+            raise RunDirError(
+                f"run dir {path} is not empty ({', '.join(foreign[:3])}) and holds no tamp_ll "
+                "run; choose another hydra.run.dir"
+            )
     try:
         fd = _lock(path)
     except OSError as exc:
@@ -163,13 +158,6 @@ def claim(
             return claim_
         if resume:
             raise RunDirError(f"resume=true: run dir {path} holds no run to resume")
-        ignored = {LOCK_FILE, *hydra_files}
-        foreign = sorted(p.name for p in path.iterdir() if p.name not in ignored)
-        if foreign:
-            raise RunDirError(
-                f"run dir {path} is not empty ({', '.join(foreign[:3])}) and holds no tamp_ll "
-                "run; choose another hydra.run.dir"
-            )
         record = {
             "run_id": process_run_id(),
             "experiment": experiment,

@@ -122,8 +122,12 @@ class LearnedSampler(Sampler):
     def attach(self, bank: ModelBank) -> None:
         """Draw from `bank` from now on (it may keep changing, as in the lifelong stream)."""
         bank.check_compatible(self.domain)
+        self.check_bank(bank)
         self.bank = bank
         self.cache = CandidateCache(self._candidate_batch_size or bank.config.candidate_batch_size)
+
+    def check_bank(self, bank: ModelBank) -> None:
+        """Method-specific requirements on a compatible bank (none by default)."""
 
     def require_bank(self) -> ModelBank:
         """The attached bank (a clear error if there is none)."""

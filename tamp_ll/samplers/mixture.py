@@ -46,8 +46,8 @@ class MixtureSampler(LearnedSampler):
         """Specialized and generic tables (of the weighting's aux target)."""
         return self.specs
 
-    def attach(self, bank: ModelBank) -> None:
-        """Attach a bank; aux-error weightings need its aux normalization."""
+    def check_bank(self, bank: ModelBank) -> None:
+        """Aux-error weightings need the bank's aux normalization."""
         if self.weighting.aux == "geometric":
             missing = sorted(k for k in bank.schemas if k not in bank.aux_norm)
             if missing:
@@ -55,7 +55,6 @@ class MixtureSampler(LearnedSampler):
                     f"bank has no aux normalization for {', '.join(missing)}; it is estimated "
                     "when the bank is trained (experiment=offline) or by experiment=aux_norm"
                 )
-        super().attach(bank)
 
     def sample_with_cost(
         self, state: State, ground_op: GroundOperator, rng: np.random.Generator

@@ -8,7 +8,7 @@ from PIL import Image
 from tamp_ll.analysis import calibration, gallery
 
 
-def write_summary(path, domain, rate, samples, seconds):
+def write_summary(path, domain, rate, samples, seconds, micro=None):
     path.mkdir(parents=True)
     summary = {
         "domain": domain,
@@ -16,6 +16,7 @@ def write_summary(path, domain, rate, samples, seconds):
         "solve_rate": rate,
         "mean_samples_per_solved": samples,
         "mean_time_per_problem_s": seconds,
+        "us_per_simulated_sample": micro,
     }
     (path / "summary.json").write_text(json.dumps(summary))
 
@@ -25,13 +26,18 @@ def test_table_rows_in_planar_order_with_band_flags(tmp_path, capsys):
     write_summary(tmp_path / "0_domain=books", "books", 0.88, 1878.5, 0.24)
     write_summary(tmp_path / "2_domain=blocks", "blocks", 0.99, 120.0, 0.1)
     write_summary(tmp_path / "3_domain=none", "zeta", 0.0, None, 0.5)
+    write_summary(tmp_path / "4_door", "locking_every_door", 0.52, 195.0, 0.25, 701.4)
+    write_summary(tmp_path / "5_suitcase", "unpacking_suitcase", 1.0, 238.0, 0.33, 2129.0)
     calibration.main([str(tmp_path)])
     lines = capsys.readouterr().out.strip().splitlines()
-    assert lines[0].startswith("| domain |") and len(lines) == 6
-    assert lines[2] == "| books | 50 | 88% | 1,878 | 0.240 | yes |"
-    assert lines[3] == "| sticks | 50 | 80% | 3,887 | 0.610 | yes |"
-    assert lines[4] == "| blocks | 50 | 99% | 120 | 0.100 | no |"
-    assert lines[5] == "| zeta | 50 | 0% | - | 0.500 | - |"
+    assert lines[0].startswith("| domain |") and len(lines) == 8
+    assert lines[2] == "| books | 50 | 88% | 1,878 | 0.240 | - | yes |"
+    assert lines[3] == "| sticks | 50 | 80% | 3,887 | 0.610 | - | yes |"
+    assert lines[4] == "| blocks | 50 | 99% | 120 | 0.100 | - | no |"
+    # Household families have their own band (50-95% solved with the hand-crafted sampler).
+    assert lines[5] == "| locking_every_door | 50 | 52% | 195 | 0.250 | 701 | yes |"
+    assert lines[6] == "| unpacking_suitcase | 50 | 100% | 238 | 0.330 | 2,129 | no |"
+    assert lines[7] == "| zeta | 50 | 0% | - | 0.500 | - | - |"
 
 
 def test_table_without_runs_exits_nonzero(tmp_path):

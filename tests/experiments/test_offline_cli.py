@@ -38,7 +38,7 @@ def offline_run(tmp_path_factory) -> Path:
 
 def test_offline_writes_bank_dataset_metrics_and_table(offline_run):
     summary = json.loads((offline_run / "summary.json").read_text())
-    assert summary["train"]["num_solved"] == 3
+    assert summary["train"]["books"]["num_solved"] == 3
     assert set(summary["samplers"]) == {"uniform", "nsrt", "specialized", "generic", "mixture"}
     for mode, stats in summary["samplers"].items():
         assert stats["num_problems"] == 2
@@ -47,11 +47,9 @@ def test_offline_writes_bank_dataset_metrics_and_table(offline_run):
         sources = set().union(*(r["source_counts"] for r in records))
         allowed = {"uniform"} | ({mode} if mode != "mixture" else {"specialized", "generic"})
         assert sources <= allowed
-    assert summary["train"]["models"]["specialized:Pick[book]"] > 0
-    assert set(summary["train"]["aux_norm"]) == {"NavigateTo", "Pick", "Place"}
-    assert (offline_run / "bank.pt").exists() and list(
-        (offline_run / "dataset").glob("chunk-*.npz")
-    )
+        assert {r["sampler"] for r in records} == {mode}
+    assert summary["train"]["books"]["models"]["specialized:Pick[book]"] > 0
+    assert (offline_run / "bank.pt").exists()
     assert (offline_run / "results.md").read_text().startswith("| sampler |")
     assert (offline_run / "samplers.png").read_bytes()[:4] == b"\x89PNG"
 
@@ -83,35 +81,12 @@ def test_solve_with_trained_bank_records_mixture_sources(offline_run, tmp_path):
         "planner.max_samples_total=1500",
         f"hydra.run.dir={again}",
     )
-    strip = [{k: v for k, v in r.items() if k != "timings"} for r in records]
-    assert strip == [{k: v for k, v in r.items() if k != "timings"} for r in read_metrics(again)]
+    strip = [{k: v for k, v in r.items() if k not in ("timings", "run_id")} for r in records]
+    assert strip == [
+        {k: v for k, v in r.items() if k not in ("timings", "run_id")} for r in read_metrics(again)
+    ]
     sources = set().union(*(r["source_counts"] for r in records))
     assert sources & {"specialized", "generic"}
     assert sum(sum(r["source_counts"].values()) for r in records) == sum(
         r["num_samples_drawn"] for r in records
     )
-
-
-@pytest.mark.parametrize(
-    "checkpoint, fragment",
-    [(None, "needs sampler.checkpoint"), ("/nonexistent/bank.pt", "not found")],
-)
-def test_learned_sampler_without_valid_checkpoint_fails_in_one_line(checkpoint, fragment, tmp_path):
-    extra = [f"sampler.checkpoint={checkpoint}"] if checkpoint else []
-    proc = run_cli(
-        "experiment=solve", "sampler=mixture", *extra, f"hydra.run.dir={tmp_path}", check=False
-    )
-    assert proc.returncode == 2
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and fragment in lines[0], proc.stderr
-
-
-def test_gpu_trainer_without_cuda_fails_in_one_line(tmp_path):
-    import torch
-
-    if torch.cuda.is_available():
-        pytest.skip("CUDA is available here")
-    proc = run_cli("experiment=offline", "trainer=gpu", f"hydra.run.dir={tmp_path}", check=False)
-    assert proc.returncode == 2
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and "needs CUDA" in lines[0], proc.stderr

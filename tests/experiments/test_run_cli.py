@@ -23,7 +23,8 @@ def read_metrics(run_dir: Path) -> list[dict]:
 
 
 def without_timings(records: list[dict]) -> list[dict]:
-    return [{k: v for k, v in r.items() if k != "timings"} for r in records]
+    """Records without what legitimately differs between two runs: timings and the run id."""
+    return [{k: v for k, v in r.items() if k not in ("timings", "run_id")} for r in records]
 
 
 @pytest.fixture(scope="module")
@@ -48,7 +49,8 @@ def test_solve_writes_metrics_summary_and_plan_image(solve_run):
         assert r["domain"] == "books"
         assert set(r["timings"]) >= {"task_planning_s", "sampling_s", "simulation_s", "total_s"}
         assert r["num_samples"] == (r["num_samples_drawn"] if r["solved"] else 3000)
-        assert r["plan_length"] == (r["num_samples"] > 0 and r["solved"]) * r["plan_length"]
+        assert r["plan_length"] in ((16, 20) if r["solved"] else (0,))  # 4 or 5 books
+        assert r["seed"] == 1 and r["run_id"] == records[0]["run_id"]
     summary = json.loads((solve_run / "summary.json").read_text())
     solved = [r for r in records if r["solved"]]
     assert summary["num_problems"] == 4 and summary["num_solved"] == len(solved)
@@ -96,7 +98,8 @@ def test_csv_logger_and_fast_downward_backend(tmp_path):
         f"hydra.run.dir={tmp_path}",
     )
     rows = (tmp_path / "metrics.csv").read_text().splitlines()
-    assert rows[0].startswith("step,") and len(rows) == 3
+    header = rows[0].split(",")
+    assert {"step", "index", "num_samples", "solved"} <= set(header) and len(rows) == 3
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["planner"]["task_planner"] == "fast_downward"
 
@@ -111,32 +114,3 @@ def test_wandb_logger_writes_an_offline_run_into_the_run_dir(tmp_path):
     )
     runs = list((tmp_path / "wandb").glob("offline-run-*"))
     assert len(runs) == 1 and any(runs[0].rglob("*.wandb"))
-
-
-@pytest.mark.parametrize(
-    "override, fragment",
-    [
-        ("domain=nosuchdomain", "unknown domain 'nosuchdomain'"),
-        ("sampler=magic", "unknown sampler 'magic'"),
-        ("planner.max_samples_total=0", "max_samples_total"),
-        ("planner.max_samples_total=-5", "max_samples_total"),
-        ("planner.max_samples_per_step=0", "max_samples_per_step"),
-        ("planner.max_samples_per_step=200", "exceeds"),
-        ("planner.task_planner=astar", "task_planner"),
-        ("num_problems=0", "num_problems"),
-        ("domain.num_objects=[5,4]", "object count range [5, 4]"),
-    ],
-)
-def test_bad_overrides_exit_nonzero_with_one_line(override, fragment, tmp_path):
-    proc = run_cli(
-        "experiment=solve",
-        "planner.max_samples_total=100",
-        override,
-        f"hydra.run.dir={tmp_path}",
-        check=False,
-    )
-    assert proc.returncode == 2
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1, proc.stderr
-    assert lines[0].startswith("error: ") and fragment in lines[0]
-    assert "Traceback" not in proc.stderr

@@ -16,6 +16,13 @@ from matplotlib.patches import Circle, Polygon  # noqa: E402
 from tamp_ll.core.interfaces import PlanStep  # noqa: E402
 from tamp_ll.core.structs import State  # noqa: E402
 from tamp_ll.domains.planar import geometry as geo  # noqa: E402
+from tamp_ll.domains.planar.types import (  # noqa: E402
+    CONTAINER,
+    MOVABLE,
+    OBSTACLE,
+    ROBOT,
+    corners_of,
+)
 
 if TYPE_CHECKING:
     from tamp_ll.domains.planar.world import PlanarDomain
@@ -66,7 +73,6 @@ def draw_robot(ax, robot: np.ndarray, alpha: float = 1.0, label: str | None = No
 
 def draw_state(domain: PlanarDomain, ax, state: State, robot: bool = True) -> None:  # noqa: ANN001
     """Room, containers, obstacles, movables and (optionally) the robot."""
-    from tamp_ll.domains.planar.world import CONTAINER, MOVABLE, OBSTACLE, ROBOT
 
     ax.add_patch(
         Polygon(
@@ -113,7 +119,6 @@ def render_planar(
     dpi: int = 120,
 ) -> None:
     """Write a PNG: the state, or the plan's robot poses over the objects' final poses."""
-    from tamp_ll.domains.planar.world import MOVABLE, ROBOT, corners_of
 
     path.parent.mkdir(parents=True, exist_ok=True)
     if not plan:

@@ -32,20 +32,28 @@ from tamp_ll.core.structs import (
     Variable,
 )
 from tamp_ll.domains.planar import geometry as geo
-
-ROBOT_FEATURES = ("x", "y", "yaw", "hand_empty", "extension")
-RECT_FEATURES = ("x", "y", "w", "l", "yaw", "held")
-X, Y, W, L, YAW, HELD = range(6)
-PAYLOAD_NAMES = ("x", "y", "yaw", "w", "l")  # see PlanarDomain.payload_features
-PAYLOAD_DIM = len(PAYLOAD_NAMES)
-HAND_EMPTY_IDX, EXTENSION_IDX = 3, 4
-
-ROBOT_TYPE = Type("robot", ROBOT_FEATURES)
-ENTITY = Type("entity", RECT_FEATURES)
-MOVABLE = Type("movable", RECT_FEATURES, ENTITY)
-CONTAINER = Type("container", RECT_FEATURES, ENTITY)
-OBSTACLE = Type("obstacle", RECT_FEATURES, ENTITY)
-ROBOT = Object("robot", ROBOT_TYPE)
+from tamp_ll.domains.planar.types import (  # noqa: F401 - the planar vocabulary, re-exported
+    CONTAINER,
+    ENTITY,
+    EXTENSION_IDX,
+    HAND_EMPTY_IDX,
+    HELD,
+    MOVABLE,
+    OBSTACLE,
+    PAYLOAD_DIM,
+    PAYLOAD_NAMES,
+    RECT_FEATURES,
+    ROBOT,
+    ROBOT_FEATURES,
+    ROBOT_TYPE,
+    YAW,
+    L,
+    W,
+    X,
+    Y,
+    corners_of,
+    rect_pose,
+)
 
 # NavigateTo targets are normalized by the object's half-size plus the robot's full reach,
 # so that u, v in [-1, 1] span the same "reachable ring" for a book and for a shelf.
@@ -124,16 +132,6 @@ SCATTER_TRIES = 50  # layouts tried per object when its approach zone is blocked
 TASK_GENERATION_TRIES = 200  # random layouts tried per problem before giving up
 MAX_CLUTTER_FRACTION = 0.25  # obstacles may cover at most this share of the room
 NO_CLUTTER_SIZE = (1.0, 1.0)  # obstacle size of domains without a clutter option
-
-
-def rect_pose(vec: np.ndarray) -> tuple[float, float, float, float, float]:
-    """(x, y, w, l, yaw) of a rectangle feature vector."""
-    return float(vec[X]), float(vec[Y]), float(vec[W]), float(vec[L]), float(vec[YAW])
-
-
-def corners_of(vec: np.ndarray) -> np.ndarray:
-    """Corners of a rectangle feature vector."""
-    return geo.rect_corners(*rect_pose(vec))
 
 
 class CollisionWorld:

@@ -130,7 +130,14 @@ class RunConfig:
 
 
 def register_schemas() -> None:
-    """Store the schemas in Hydra's ConfigStore (idempotent)."""
+    """Store the schemas in Hydra's ConfigStore and register `${run_id:}` (idempotent)."""
+    from omegaconf import OmegaConf
+
+    from tamp_ll.config.run_id import process_run_id
+
+    if not OmegaConf.has_resolver("run_id"):
+        # A short random id, fixed per process: default run dirs never collide.
+        OmegaConf.register_new_resolver("run_id", process_run_id)
     store = ConfigStore.instance()
     store.store(name="run_schema", node=RunConfig)
     store.store(group="planner", name="default", node=PlannerSchema)

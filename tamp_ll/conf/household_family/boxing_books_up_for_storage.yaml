@@ -1,0 +1,14 @@
+# boxing_books_up_for_storage: 2-3 books from a table (and the floor) into a storage box.
+# Calibrated (docs/household.md): hand-crafted sampler, B=1000, M=10, 48 problems, seed 0:
+# 52% solved, 301 samples per solved problem.
+_target_: tamp_ll.domains.household.boxing_books_up_for_storage.BoxingBooksUpForStorage
+settle_steps: 20          # physics steps after each release (1/240 s each)
+room_width: [3.5, 4.5]
+room_length: [3.5, 4.5]
+num_clutter: [0, 1]
+clutter_extents: [[0.3, 0.5], [0.3, 0.5], [0.4, 0.8]]
+num_books: [2, 3]
+books_on_floor: [0, 1]
+book_extents: [[0.2, 0.26], [0.14, 0.18], [0.03, 0.05]]
+table_extents: [[0.6, 0.8], [1.0, 1.4], [0.7, 0.75]]
+box_extents: [[0.55, 0.65], [0.42, 0.5], [0.2, 0.25]]

@@ -1,0 +1,14 @@
+# polishing_furniture: clean 2-3 dusty pieces with the rag, then leave it by the sink.
+# Calibrated (docs/household.md): hand-crafted sampler, B=1000, M=10, 48 problems, seed 0:
+# 98% solved, 318 (above the band) samples per solved problem.
+_target_: tamp_ll.domains.household.polishing_furniture.PolishingFurniture
+settle_steps: 20
+room_width: [3.5, 4.5]
+room_length: [3.5, 4.5]
+num_clutter: [2, 3]
+clutter_extents: [[0.3, 0.5], [0.3, 0.5], [0.4, 0.8]]
+num_dusty: [3, 3]                 # table, shelf, dresser
+furniture_extents: [[0.4, 0.6], [0.8, 1.2], [0.7, 0.9]]
+counter_extents: [[0.55, 0.65], [2.2, 2.6], [0.85, 0.9]]
+sink_extents: [[0.3, 0.35], [0.35, 0.4], [0.04, 0.06]]
+rag_extents: [[0.14, 0.18], [0.14, 0.18], [0.01, 0.02]]

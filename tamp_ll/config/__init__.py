@@ -1,0 +1,1 @@
+"""Run configuration: the typed schema (ConfigStore) and loading config options by name."""

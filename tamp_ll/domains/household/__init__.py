@@ -1,0 +1,1 @@
+"""pybullet household families (BEHAVIOR-style, paper §5.2); see docs/household.md."""

@@ -1,0 +1,315 @@
+"""The pybullet side: one DIRECT client per domain, a scene rebuilt from a State, queries.
+
+The scene (static bodies and the shapes of the movables) is a function of the state's static
+features, so it is rebuilt only when a state of another problem arrives. Before a physics
+settle the world is restored to the snapshot taken right after building (no contact caches
+left from earlier simulations) and every pose is reset from the state, so a step's result
+never depends on what was simulated before.
+"""
+
+from __future__ import annotations
+
+import math
+from itertools import count
+
+import numpy as np
+import pybullet as p
+
+from tamp_ll.core.structs import Object, State
+from tamp_ll.domains.household import bodies
+from tamp_ll.domains.household.catalog import (
+    BASE_X,
+    BASE_Y,
+    BASE_YAW,
+    CONTAINER,
+    EXTENTS,
+    HAND,
+    LOCKABLE,
+    MOVABLE,
+    OPEN_IDX,
+    POS,
+    QUAT,
+    ROBOT,
+    spec_of,
+)
+from tamp_ll.domains.household.geometry import yaw_quat
+
+ROBOT_RADIUS = 0.25
+ROBOT_HEIGHT = 1.0
+HAND_RADIUS = 0.03
+MOVABLE_MASS = 0.3
+FRICTION = 0.9
+TIME_STEP = 1.0 / 240.0
+SOLVER_ITERATIONS = 20
+COLLISION_TOL = 1e-3  # teleported bodies may touch; deeper than this is a collision
+QUERY_MARGIN = 0.01  # broadphase box growth around a queried body
+PARKED = (0.0, 0.0, -20.0)  # where the hand waits while an object settles
+STATE_DECIMALS = 7  # settled poses are rounded, so float noise never reaches the state
+ROBOT_COLOR = (0.2, 0.6, 0.3, 1.0)
+HAND_COLOR = (0.95, 0.85, 0.1, 1.0)
+
+_tokens = count()
+
+
+def state_token(state: State) -> int:
+    """A unique id of a state object (kept in its cache; ids of freed objects recur)."""
+    token = state.cache.get("household_token")
+    if token is None:
+        token = state.cache["household_token"] = next(_tokens)
+    return token
+
+
+def layout_key(state: State) -> tuple:
+    """What the built scene depends on: static bodies' features and the movables' shapes."""
+    key = state.cache.get("household_layout")
+    if key is None:
+        items = []
+        for obj in state.objects:
+            if obj == ROBOT:
+                continue
+            vec = state[obj]
+            if obj.type.is_subtype_of(MOVABLE):
+                items.append((obj.name, obj.type.name, tuple(np.round(vec[EXTENTS], 9))))
+            else:
+                geometry = np.round(np.concatenate([vec[POS], vec[QUAT], vec[EXTENTS]]), 9)
+                items.append((obj.name, obj.type.name, tuple(geometry)))
+        key = state.cache["household_layout"] = tuple(items)
+    return key
+
+
+def panel_world_pose(vec: np.ndarray, kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(extents, position, quaternion) of a body's moving panel in the world."""
+    pose = bodies.panel_pose(kind, vec[EXTENTS], bool(vec[OPEN_IDX] > 0.5))
+    assert pose is not None
+    size, offset, yaw_offset, pitch = pose
+    yaw = _yaw_of(vec)
+    c, s = math.cos(yaw), math.sin(yaw)
+    position = vec[POS] + np.array(
+        [c * offset[0] - s * offset[1], s * offset[0] + c * offset[1], offset[2]]
+    )
+    quat = np.array(p.getQuaternionFromEuler([0.0, pitch, yaw + yaw_offset]))
+    return size, position, quat
+
+
+def _yaw_of(vec: np.ndarray) -> float:
+    x, y, z, w = (float(v) for v in vec[QUAT])
+    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+class PhysicsWorld:
+    """A pybullet DIRECT client holding the scene of one problem at a time."""
+
+    def __init__(self) -> None:
+        self.client = p.connect(p.DIRECT)
+        self.key: tuple | None = None
+        self.body_of: dict[Object, int] = {}
+        self.panel_of: dict[Object, int] = {}
+        self.floor_body = -1
+        self.robot_body = -1
+        self.hand_body = -1
+        self._pristine = -1
+        self._synced: int | None = None  # token of the state the poses match
+        self._moved: set[Object] = set()  # movables teleported by queries since the sync
+        self._shapes: dict[tuple, tuple[int, int]] = {}
+
+    def close(self) -> None:
+        """Disconnect the client."""
+        if self.client >= 0:
+            try:
+                p.disconnect(physicsClientId=self.client)
+            except p.error:
+                pass
+            self.client = -1
+
+    # ----- building -------------------------------------------------------------------
+    def load(self, state: State) -> None:
+        """Build the state's scene unless it is the one already built."""
+        key = layout_key(state)
+        if key == self.key:
+            return
+        c = self.client
+        p.resetSimulation(physicsClientId=c)
+        p.setGravity(0, 0, -9.81, physicsClientId=c)
+        p.setPhysicsEngineParameter(
+            fixedTimeStep=TIME_STEP,
+            numSolverIterations=SOLVER_ITERATIONS,
+            deterministicOverlappingPairs=1,
+            physicsClientId=c,
+        )
+        self.body_of, self.panel_of, self._shapes = {}, {}, {}
+        for obj in state.objects:
+            if obj != ROBOT:
+                self._build(obj, state[obj])
+        self.robot_body = self._primitive(
+            p.GEOM_CYLINDER, (ROBOT_RADIUS, ROBOT_HEIGHT), ROBOT_COLOR, 0.0
+        )
+        self.hand_body = self._primitive(p.GEOM_SPHERE, (HAND_RADIUS,), HAND_COLOR, 0.0)
+        self._pristine = p.saveState(physicsClientId=c)
+        self.key = key
+        self._synced = None
+
+    def _shape(self, geom: int, dims: tuple, color: tuple) -> tuple[int, int]:
+        cache_key = (geom, dims, color)
+        if cache_key not in self._shapes:
+            c = self.client
+            if geom == p.GEOM_BOX:
+                col = p.createCollisionShape(geom, halfExtents=dims, physicsClientId=c)
+                vis = p.createVisualShape(
+                    geom, halfExtents=dims, rgbaColor=color, physicsClientId=c
+                )
+            elif geom == p.GEOM_CYLINDER:
+                r, h = dims
+                col = p.createCollisionShape(geom, radius=r, height=h, physicsClientId=c)
+                vis = p.createVisualShape(
+                    geom, radius=r, length=h, rgbaColor=color, physicsClientId=c
+                )
+            else:
+                col = p.createCollisionShape(geom, radius=dims[0], physicsClientId=c)
+                vis = p.createVisualShape(geom, radius=dims[0], rgbaColor=color, physicsClientId=c)
+            self._shapes[cache_key] = (col, vis)
+        return self._shapes[cache_key]
+
+    def _primitive(self, geom: int, dims: tuple, color: tuple, mass: float) -> int:
+        col, vis = self._shape(geom, dims, color)
+        body = p.createMultiBody(
+            mass, col, vis, basePosition=PARKED, useMaximalCoordinates=True,
+            physicsClientId=self.client,
+        )  # fmt: skip
+        p.changeDynamics(body, -1, lateralFriction=FRICTION, physicsClientId=self.client)
+        return body
+
+    def _compound(
+        self, parts: list[bodies.Part], color: tuple, drawn: list[bodies.Part] | None = None
+    ) -> int:
+        c = self.client
+        n = len(parts)
+        col = p.createCollisionShapeArray(
+            [p.GEOM_BOX] * n,
+            halfExtents=[list(q.half) for q in parts],
+            collisionFramePositions=[list(q.offset) for q in parts],
+            physicsClientId=c,
+        )
+        shown = parts if drawn is None else drawn
+        vis = p.createVisualShapeArray(
+            [p.GEOM_BOX] * len(shown),
+            halfExtents=[list(q.half) for q in shown],
+            visualFramePositions=[list(q.offset) for q in shown],
+            physicsClientId=c,
+        )
+        body = p.createMultiBody(0.0, col, vis, useMaximalCoordinates=True, physicsClientId=c)
+        p.changeVisualShape(body, -1, rgbaColor=color, physicsClientId=c)
+        p.changeDynamics(body, -1, lateralFriction=FRICTION, physicsClientId=c)
+        return body
+
+    def _build(self, obj: Object, vec: np.ndarray) -> None:
+        spec = spec_of(obj)
+        extents = vec[EXTENTS]
+        half = tuple(float(v) / 2 for v in extents)
+        if obj.type.is_subtype_of(MOVABLE):
+            if spec.kind == bodies.CYLINDER:
+                body = self._primitive(
+                    p.GEOM_CYLINDER, (half[0], float(extents[2])), spec.color, MOVABLE_MASS
+                )
+            else:
+                body = self._primitive(p.GEOM_BOX, half, spec.color, MOVABLE_MASS)
+        elif spec.kind == bodies.ROOM:
+            slab = bodies.Part(half, (0.0, 0.0, 0.0))
+            walls = bodies.room_walls(extents)
+            drawn = bodies.room_walls(extents, bodies.WALL_DRAWN_HEIGHT)
+            body = self._compound([slab, *walls], spec.color, [slab, *drawn])
+            self.floor_body = body
+        else:
+            levels = bodies.levels_of(spec.kind, extents, spec.levels)
+            body = self._compound(bodies.parts(spec.kind, extents, levels), spec.color)
+        p.resetBasePositionAndOrientation(
+            body, vec[POS].tolist(), vec[QUAT].tolist(), physicsClientId=self.client
+        )
+        self.body_of[obj] = body
+        if bodies.panel_pose(spec.kind, extents, False) is not None:
+            size, _, _ = panel_world_pose(vec, spec.kind)
+            color = tuple(0.85 * v for v in spec.color[:3]) + (1.0,)
+            panel = self._compound([bodies.Part(tuple(size / 2), (0.0, 0.0, 0.0))], color)
+            self.panel_of[obj] = panel
+
+    # ----- poses ------------------------------------------------------------------------
+    def sync(self, state: State) -> None:
+        """Make the world match the state (robot, hand and movables; panels by their flags)."""
+        self.load(state)
+        token = state_token(state)
+        c = self.client
+        if self._synced != token:
+            p.restoreState(self._pristine, physicsClientId=c)
+            for obj, body in self.body_of.items():
+                vec = state[obj]
+                if obj.type.is_subtype_of(MOVABLE):
+                    self.set_pose(body, vec[POS], vec[QUAT])
+            for obj, panel in self.panel_of.items():
+                vec = state[obj]
+                kind = spec_of(obj).kind
+                if obj.type.is_subtype_of(CONTAINER) or obj.type.is_subtype_of(LOCKABLE):
+                    _, position, quat = panel_world_pose(vec, kind)
+                    self.set_pose(panel, position, quat)
+            self._synced = token
+        else:
+            for obj in self._moved:
+                vec = state[obj]
+                self.set_pose(self.body_of[obj], vec[POS], vec[QUAT])
+        self._moved.clear()
+        robot = state[ROBOT]
+        self.place_robot(float(robot[BASE_X]), float(robot[BASE_Y]), float(robot[BASE_YAW]))
+        self.set_pose(self.hand_body, robot[HAND], np.array([0.0, 0.0, 0.0, 1.0]))
+
+    def invalidate(self) -> None:
+        """Forget which state the movables match (after simulating)."""
+        self._synced = None
+
+    def move(self, obj: Object, position: np.ndarray, quat: np.ndarray) -> None:
+        """Teleport a movable for a query; the next `sync` puts it back."""
+        self.set_pose(self.body_of[obj], position, quat)
+        self._moved.add(obj)
+
+    def set_pose(self, body: int, position: np.ndarray, quat: np.ndarray) -> None:
+        """Teleport a body (velocities zeroed)."""
+        c = self.client
+        p.resetBasePositionAndOrientation(
+            body, [float(v) for v in position], [float(v) for v in quat], physicsClientId=c
+        )
+        p.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=c)
+
+    def place_robot(self, x: float, y: float, yaw: float) -> None:
+        """Teleport the robot base."""
+        self.set_pose(self.robot_body, np.array([x, y, ROBOT_HEIGHT / 2]), yaw_quat(yaw))
+
+    def pose(self, body: int) -> tuple[np.ndarray, np.ndarray]:
+        """(position, quaternion) of a body, rounded to STATE_DECIMALS."""
+        pos, quat = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
+        quat_arr = np.asarray(quat)
+        if quat_arr[3] < 0:  # one sign per rotation
+            quat_arr = -quat_arr
+        return np.round(np.asarray(pos), STATE_DECIMALS), np.round(quat_arr, STATE_DECIMALS)
+
+    # ----- queries ----------------------------------------------------------------------
+    def collides(self, body: int, ignore: set[int], tol: float = COLLISION_TOL) -> bool:
+        """The body penetrates some other body (not in `ignore`) deeper than `tol`."""
+        c = self.client
+        low, high = p.getAABB(body, physicsClientId=c)
+        grow = QUERY_MARGIN
+        hits = p.getOverlappingObjects(
+            [v - grow for v in low], [v + grow for v in high], physicsClientId=c
+        )
+        seen: set[int] = set()
+        for other, _ in hits or ():
+            if other == body or other in ignore or other in seen:
+                continue
+            seen.add(other)
+            for point in p.getClosestPoints(body, other, 0.0, physicsClientId=c):
+                if point[8] < -tol:
+                    return True
+        return False
+
+    def settle(self, steps: int) -> None:
+        """Park the hand and let gravity act for `steps` steps."""
+        self.set_pose(self.hand_body, np.array(PARKED), np.array([0.0, 0.0, 0.0, 1.0]))
+        for _ in range(steps):
+            p.stepSimulation(physicsClientId=self.client)
+        self.invalidate()

@@ -1,0 +1,67 @@
+"""unpacking_suitcase: open the suitcase, clothes onto the bed, shoes under it."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from tamp_ll.core.structs import GroundAtom, Object, Task
+from tamp_ll.domains.household.catalog import BED, CLOTHING, SHOE, SUITCASE
+from tamp_ll.domains.household.family import Extents, HouseholdFamily, as_extents
+from tamp_ll.domains.household.scene import as_count, faces_of, flags_for, sample_count
+from tamp_ll.domains.household.world import ON_TOP, UNDER
+
+
+class UnpackingSuitcase(HouseholdFamily):
+    """Clothes OnTop of the bed and shoes Under it; under the bed only a band along its
+    edges is within reach, and the hand above a shoe must clear the bed frame."""
+
+    name = "unpacking_suitcase"
+
+    def __init__(
+        self,
+        settle_steps: int,
+        room_width: Sequence[float],
+        room_length: Sequence[float],
+        num_clutter: Sequence[int],
+        clutter_extents: Extents,
+        num_clothes: Sequence[int],
+        num_shoes: Sequence[int],
+        clothing_extents: Extents,
+        shoe_extents: Extents,
+        bed_extents: Extents,
+        suitcase_extents: Extents,
+    ) -> None:
+        super().__init__(settle_steps, room_width, room_length, num_clutter, clutter_extents)
+        self.num_clothes = as_count(num_clothes)
+        self.num_shoes = as_count(num_shoes)
+        self.clothing_extents = as_extents(clothing_extents)
+        self.shoe_extents = as_extents(shoe_extents)
+        self.bed_extents = as_extents(bed_extents)
+        self.suitcase_extents = as_extents(suitcase_extents)
+
+    def generate(self, rng: np.random.Generator) -> Task | None:
+        """Bed head against a wall, a closed suitcase on the free floor with the items."""
+        scene = self.new_scene(rng)
+        bed = Object("bed", BED)
+        if not scene.add_against_wall(bed, self.extents(rng, self.bed_extents), flags_for(BED)):
+            return None
+        suitcase = Object("suitcase", SUITCASE)
+        size = self.extents(rng, self.suitcase_extents)
+        flags = flags_for(SUITCASE, open=0.0)
+        if not scene.add_free(suitcase, size, flags, gap=0.7, wall_gap=0.7):
+            return None
+        inner = faces_of(suitcase, scene.objects[suitcase], inside=True)[0]
+        goal = []
+        items = [(CLOTHING, self.clothing_extents, ON_TOP)] * sample_count(rng, self.num_clothes)
+        items += [(SHOE, self.shoe_extents, UNDER)] * sample_count(rng, self.num_shoes)
+        counts: dict[str, int] = {}
+        for type_, ranges, relation in items:
+            index = counts[type_.name] = counts.get(type_.name, -1) + 1
+            item = Object(f"{type_.name}{index}", type_)
+            extents = self.extents(rng, ranges)
+            if not scene.add_on(item, extents, suitcase, inner, flags_for(type_), gap=0.01):
+                return None
+            goal.append(GroundAtom(relation, (item, bed)))
+        return self.finish(scene, goal)

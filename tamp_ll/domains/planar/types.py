@@ -1,0 +1,32 @@
+"""The planar vocabulary: feature layouts, abstract types and the robot object."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from tamp_ll.core.structs import Object, Type
+from tamp_ll.domains.planar import geometry as geo
+
+ROBOT_FEATURES = ("x", "y", "yaw", "hand_empty", "extension")
+RECT_FEATURES = ("x", "y", "w", "l", "yaw", "held")
+X, Y, W, L, YAW, HELD = range(6)
+PAYLOAD_NAMES = ("x", "y", "yaw", "w", "l")  # see PlanarDomain.payload_features
+PAYLOAD_DIM = len(PAYLOAD_NAMES)
+HAND_EMPTY_IDX, EXTENSION_IDX = 3, 4
+
+ROBOT_TYPE = Type("robot", ROBOT_FEATURES)
+ENTITY = Type("entity", RECT_FEATURES)
+MOVABLE = Type("movable", RECT_FEATURES, ENTITY)
+CONTAINER = Type("container", RECT_FEATURES, ENTITY)
+OBSTACLE = Type("obstacle", RECT_FEATURES, ENTITY)
+ROBOT = Object("robot", ROBOT_TYPE)
+
+
+def rect_pose(vec: np.ndarray) -> tuple[float, float, float, float, float]:
+    """(x, y, w, l, yaw) of a rectangle feature vector."""
+    return float(vec[X]), float(vec[Y]), float(vec[W]), float(vec[L]), float(vec[YAW])
+
+
+def corners_of(vec: np.ndarray) -> np.ndarray:
+    """Corners of a rectangle feature vector."""
+    return geo.rect_corners(*rect_pose(vec))

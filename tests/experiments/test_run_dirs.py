@@ -1,0 +1,74 @@
+"""One run per directory: concurrent runs, same-second runs, Ctrl-C and SIGTERM."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def start(*overrides: str, cwd: Path = REPO) -> subprocess.Popen:
+    cmd = [sys.executable, "-m", "tamp_ll.run", "experiment=solve", "progress=false", *overrides]
+    return subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def wait_for(predicate, timeout: float = 120.0) -> None:
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        if time.monotonic() > deadline:
+            raise TimeoutError("condition not reached")
+        time.sleep(0.05)
+
+
+def lines(path: Path) -> list[dict]:
+    if not path.exists():
+        return []
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+def test_a_second_run_into_a_busy_dir_is_refused_and_the_first_is_unharmed(tmp_path):
+    first = start("num_problems=25", f"hydra.run.dir={tmp_path}")
+    wait_for(lambda: len(lines(tmp_path / "metrics.jsonl")) >= 1)
+    second = start("num_problems=25", f"hydra.run.dir={tmp_path}")
+    _, err = second.communicate(timeout=120)
+    assert second.returncode == 2 and "in use by another running process" in err
+    assert len(err.strip().splitlines()) == 1
+    first.communicate(timeout=300)
+    assert first.returncode == 0
+    assert [r["index"] for r in lines(tmp_path / "metrics.jsonl")] == list(range(25))
+    assert json.loads((tmp_path / "run.json").read_text())["status"] == "finished"
+
+
+def test_runs_started_together_get_their_own_default_dirs(tmp_path):
+    procs = [start("num_problems=2", f"seed={seed}", cwd=tmp_path) for seed in (0, 1)]
+    for proc in procs:
+        proc.communicate(timeout=300)
+        assert proc.returncode == 0
+    runs = sorted((tmp_path / "outputs" / "solve" / "books").iterdir())
+    assert len(runs) == 2 and runs[0].name.endswith(runs[0].name[-6:])
+    seeds = {lines(run / "metrics.jsonl")[0]["seed"] for run in runs}
+    ids = {lines(run / "metrics.jsonl")[0]["run_id"] for run in runs}
+    assert seeds == {0, 1} and len(ids) == 2
+    assert all(f"_seed{lines(run / 'metrics.jsonl')[0]['seed']}_" in run.name for run in runs)
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_interrupt_keeps_partial_results_and_says_so_in_one_line(sig, tmp_path):
+    proc = start("num_problems=200", f"hydra.run.dir={tmp_path}")
+    wait_for(lambda: len(lines(tmp_path / "metrics.jsonl")) >= 2)
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130
+    message = err.strip().splitlines()
+    assert len(message) == 1 and message[0].startswith("interrupted after "), err
+    done = lines(tmp_path / "metrics.jsonl")
+    assert f"after {len(done)} of 200 problems" in message[0] and str(tmp_path) in message[0]
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["interrupted"] and summary["num_problems"] == len(done)
+    assert json.loads((tmp_path / "run.json").read_text())["status"] == "interrupted"
+    assert (tmp_path / "summary.json").stat().st_mode & 0o044 == 0o044  # group/other readable
