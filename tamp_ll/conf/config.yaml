@@ -23,6 +23,7 @@ hydra:
     dir: multirun/${hydra.runtime.choices.experiment}/${now:%Y-%m-%d_%H-%M-%S}_${run_id:}
     subdir: ${hydra.job.num}_${hydra.job.override_dirname}
   job:
+    name: run        # the log is run.log
     chdir: false
     config:
       override_dirname:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -39,6 +39,7 @@ class RunContext:
     run_id: str
     seed: int
     resume: bool = False
+    choices: dict[str, str] = field(default_factory=dict)  # config-group options (sampler=...)
 
     @property
     def identity(self) -> dict[str, Any]:
@@ -311,9 +312,7 @@ def summarize(records: Iterable[dict[str, Any]], wall_time_s: float) -> dict[str
         "wall_time_s": wall_time_s,
         "planning_time_s": planning_time,
         "samples_per_second": drawn / planning_time if planning_time > 0 else None,
-        "us_per_simulated_sample": (
-            1e6 * time_totals["simulation_s"] / calls if calls else None
-        ),
+        "us_per_simulated_sample": (1e6 * time_totals["simulation_s"] / calls if calls else None),
         "time_breakdown_s": {p[:-2]: time_totals[p] for p in phases[:-1]},
         "mean_time_per_problem_s": planning_time / len(records) if records else None,
     }

@@ -266,7 +266,9 @@ def run_job(cfg: DictConfig) -> Any:
     else:
         assert _PREFLIGHT is not None and _PREFLIGHT.claim is not None
         held = _PREFLIGHT.claim
-    ctx = RunContext(run_dir, held.run_id, int(cfg.seed), bool(cfg.resume))
+    options = hydra_cfg.runtime.choices.items()
+    choices = {str(k): str(v) for k, v in options if not str(k).startswith("hydra")}
+    ctx = RunContext(run_dir, held.run_id, int(cfg.seed), bool(cfg.resume), choices)
     install_signal_handlers()
     try:
         summary = module.run(cfg, ctx)

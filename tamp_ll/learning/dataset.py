@@ -25,7 +25,10 @@ class TransitionDataset:
     """Records grouped by specialized key; generic views pool keys with the same controller."""
 
     def __init__(self) -> None:
-        self._data: dict[str, dict[str, np.ndarray]] = {}
+        self._merged: dict[str, dict[str, np.ndarray]] = {}
+        # Appended arrays wait here until a query needs them: appending one problem at a
+        # time must not copy everything recorded so far.
+        self._pending: dict[str, list[dict[str, np.ndarray]]] = {}
         self.controller_of: dict[str, str] = {}
         self.feature_names: dict[str, tuple[str, ...]] = {}  # per controller key
 
@@ -65,16 +68,29 @@ class TransitionDataset:
             )
 
     def _merge(self, key: str, new: dict[str, np.ndarray]) -> None:
-        old = self._data.get(key)
-        if old is None:
-            self._data[key] = new
-            return
-        for name in ("x", "phi", "z"):
-            if old[name].shape[1] != new[name].shape[1]:
-                raise DatasetError(
-                    f"{key}: {name} has {new[name].shape[1]} columns, not {old[name].shape[1]}"
-                )
-        self._data[key] = {f: np.concatenate([old[f], new[f]]) for f in FIELDS}
+        first = self._merged.get(key) or next(iter(self._pending.get(key, [])), None)
+        if first is not None:
+            for name in ("x", "phi", "z"):
+                if first[name].shape[1] != new[name].shape[1]:
+                    raise DatasetError(
+                        f"{key}: {name} has {new[name].shape[1]} columns, "
+                        f"not {first[name].shape[1]}"
+                    )
+        self._pending.setdefault(key, []).append(new)
+
+    @property
+    def _data(self) -> dict[str, dict[str, np.ndarray]]:
+        """Every key's arrays, with pending appends concatenated (once)."""
+        for key, parts in self._pending.items():
+            old = self._merged.get(key)
+            chunks = ([old] if old is not None else []) + parts
+            self._merged[key] = (
+                chunks[0]
+                if len(chunks) == 1
+                else {f: np.concatenate([c[f] for c in chunks]) for f in FIELDS}
+            )
+        self._pending.clear()
+        return self._merged
 
     def extend(self, other: TransitionDataset) -> None:
         """Append another dataset's records."""
@@ -141,7 +157,7 @@ class TransitionDataset:
         out.feature_names = dict(self.feature_names)
         for key, arrays in self._data.items():
             mask = self._mask(arrays, field)
-            out._data[key] = {f: v[mask] for f, v in arrays.items()}
+            out._merged[key] = {f: v[mask] for f, v in arrays.items()}
         return out
 
     def domain_subset(self, domain: str) -> TransitionDataset:
@@ -152,12 +168,17 @@ class TransitionDataset:
         """A dataset holding the records of problems with index < `limit`."""
         return self._subset(lambda arrays: arrays["problem"] < limit)
 
+    def problems_in(self, first: int, end: int) -> TransitionDataset:
+        """A dataset holding the records of problems with first <= index < end."""
+        return self._subset(lambda arrays: (arrays["problem"] >= first) & (arrays["problem"] < end))
+
     def _subset(self, rows: Callable[[dict[str, np.ndarray]], np.ndarray]) -> TransitionDataset:
         out = TransitionDataset()
+        out.feature_names = dict(self.feature_names)
         for key, arrays in self._data.items():
             mask = rows(arrays)
             if mask.any():
-                out._data[key] = {f: v[mask] for f, v in arrays.items()}
+                out._merged[key] = {f: v[mask] for f, v in arrays.items()}
                 out.controller_of[key] = self.controller_of[key]
                 controller = self.controller_of[key]
                 if controller in self.feature_names:
@@ -203,7 +224,7 @@ class TransitionDataset:
                     )
                 dataset = cls()
                 for i, key in enumerate(index["keys"]):
-                    dataset._data[key] = {f: data[f"k{i}_{f}"] for f in FIELDS}
+                    dataset._merged[key] = {f: data[f"k{i}_{f}"] for f in FIELDS}
                     dataset.controller_of[key] = index["controller_of"][key]
                 dataset.feature_names = {k: tuple(v) for k, v in index["feature_names"].items()}
         except DatasetError:
@@ -241,3 +262,45 @@ class TransitionStore:
         for path in self.chunks():
             merged.extend(TransitionDataset.load(path))
         return merged
+
+
+class ProblemStore:
+    """A folder with one dataset file per planned problem, named by its stream index.
+
+    Written atomically one problem at a time; `truncate` removes what a resumed run is about
+    to plan again, so the store always holds exactly the problems its owner has committed.
+    """
+
+    def __init__(self, root: str | Path) -> None:
+        self.root = Path(root)
+        self.root.mkdir(parents=True, exist_ok=True)
+
+    def path(self, index: int) -> Path:
+        """The file of problem `index`."""
+        return self.root / f"problem-{index:06d}.npz"
+
+    def indices(self) -> list[int]:
+        """Indices of the stored problems, in order."""
+        return sorted(int(p.stem.split("-")[1]) for p in self.root.glob("problem-*.npz"))
+
+    def write(self, index: int, records: Iterable[TransitionRecord]) -> None:
+        """Store one problem's records (an empty file when it has none)."""
+        dataset = TransitionDataset()
+        dataset.add(records)
+        dataset.save(self.path(index))
+
+    def load(self, first: int, end: int) -> TransitionDataset:
+        """Records of problems [first, end), merged in index order."""
+        merged = TransitionDataset()
+        for index in range(first, end):
+            path = self.path(index)
+            if not path.exists():
+                raise DatasetError(f"problem store {self.root} misses problem {index}")
+            merged.extend(TransitionDataset.load(path))
+        return merged
+
+    def truncate(self, end: int) -> None:
+        """Delete every problem with index >= end."""
+        for index in self.indices():
+            if index >= end:
+                self.path(index).unlink()

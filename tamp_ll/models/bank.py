@@ -30,6 +30,9 @@ from tamp_ll.models.nsrt import NSRTModel
 CHECKPOINT_FORMAT = "tamp_ll.model_bank"
 CHECKPOINT_VERSION = 2
 NSRT_KIND = "nsrt"
+# aux_norm keys are controller keys (`Pick`), or per domain (`books|Pick`) where one bank
+# serves several domains whose states differ (the lifelong stream).
+NORM_DOMAIN_SEPARATOR = "|"
 
 
 POOLINGS = ("specialized", "generic")  # a model per typed operator, or per controller
@@ -152,6 +155,11 @@ class ModelBank:
 
     def __len__(self) -> int:
         return sum(len(t) for t in self.tables.values())
+
+    def norm_for(self, domain_name: str, controller_key: str) -> np.ndarray | None:
+        """n_d of a controller as used in a domain (`<domain>|<key>`), else the shared one."""
+        qualified = self.aux_norm.get(f"{domain_name}{NORM_DOMAIN_SEPARATOR}{controller_key}")
+        return qualified if qualified is not None else self.aux_norm.get(controller_key)
 
     def model_seed(self, kind: str, key: str) -> int:
         """The seed a new model of (kind, key) is initialized and fitted with."""

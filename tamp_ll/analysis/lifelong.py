@@ -1,0 +1,199 @@
+"""Lifelong curves: one run's figure, and `python -m tamp_ll.analysis.lifelong <multirun dir>`.
+
+The paper's Fig. 4: cumulative problems solved against cumulative samples (a failed problem
+counts B). Across seeds, both axes are cumulative sums of the seed-mean per problem, with a
+standard-error band on the solved count. The table gives, per method, the problems solved
+at the uniform run's total sample spend and the total samples.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from collections import defaultdict
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+METHOD_COLORS = {
+    "uniform": "tab:gray",
+    "handcrafted": "tab:gray",
+    "mixture+replay": "tab:green",
+    "mixture+finetune": "tab:olive",
+    "mixture+retrain": "tab:cyan",
+    "specialized+replay": "tab:blue",
+    "generic+replay": "tab:orange",
+    "nsrt+replay": "tab:brown",
+}
+BASELINES = ("uniform", "handcrafted")
+
+
+def _read_jsonl(path: Path) -> list[dict[str, Any]]:
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+def boundaries(records: Sequence[dict[str, Any]]) -> list[tuple[int, str]]:
+    """(index, domain) of the first problem of every domain block."""
+    out, last = [], None
+    for r in records:
+        if r["domain"] != last:
+            out.append((int(r["index"]), r["domain"]))
+            last = r["domain"]
+    return out
+
+
+def plot_run(
+    records: Sequence[dict[str, Any]], order: Sequence[str], path: str | Path, title: str = ""
+) -> None:
+    """One run: cumulative solved against cumulative samples, domain starts marked."""
+    fig, ax = plt.subplots(figsize=(6.0, 3.8), dpi=150)
+    x = np.cumsum([r["num_samples"] for r in records])
+    y = np.cumsum([int(r["solved"]) for r in records])
+    ax.plot(x, y, color="tab:green", lw=1.5)
+    for index, domain in boundaries(records):
+        start = x[index - 1] if index else 0
+        ax.axvline(start, color="0.8", lw=0.8, zorder=0)
+        ax.text(start, ax.get_ylim()[1] if len(y) else 1, f" {domain}", fontsize=6,
+                va="top", rotation=90, color="0.4")  # fmt: skip
+    ax.set_xlabel("cumulative samples (a failure counts B)")
+    ax.set_ylabel("cumulative problems solved")
+    ax.spines[["top", "right"]].set_visible(False)
+    if title:
+        ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path)
+    plt.close(fig)
+
+
+@dataclass(frozen=True)
+class MethodCurves:
+    """The seeds of one method: per-problem samples and solved flags (seeds x problems)."""
+
+    method: str
+    seeds: tuple[int, ...]
+    samples: np.ndarray
+    solved: np.ndarray
+    order: tuple[str, ...]  # the first seed's domain order
+
+    @property
+    def mean_x(self) -> np.ndarray:
+        """Cumulative seed-mean samples per problem."""
+        return np.cumsum(self.samples.mean(axis=0))
+
+    @property
+    def mean_y(self) -> np.ndarray:
+        """Cumulative seed-mean problems solved."""
+        return np.cumsum(self.solved.mean(axis=0))
+
+    @property
+    def stderr_y(self) -> np.ndarray:
+        """Standard error over seeds of the cumulative solved count."""
+        if len(self.seeds) < 2:
+            return np.zeros(self.samples.shape[1])
+        return np.cumsum(self.solved, axis=1).std(axis=0, ddof=1) / math.sqrt(len(self.seeds))
+
+    def solved_at(self, budget: float) -> float:
+        """Seed-mean problems solved when the seed-mean spend reaches `budget` (interpolated)."""
+        x = np.concatenate([[0.0], self.mean_x])
+        y = np.concatenate([[0.0], self.mean_y])
+        return float(np.interp(budget, x, y))
+
+
+def read_runs(root: Path) -> dict[str, MethodCurves]:
+    """Every finished lifelong run under `root`, grouped by method (sampler+strategy)."""
+    groups: dict[str, list[tuple[int, list[dict[str, Any]], list[str]]]] = defaultdict(list)
+    for summary_path in sorted(root.rglob("summary.json")):
+        summary = json.loads(summary_path.read_text())
+        if summary.get("experiment") != "lifelong":
+            continue
+        records = _read_jsonl(summary_path.parent / "metrics.jsonl")
+        groups[summary["method"]].append((summary["seed"], records, summary["domain_order"]))
+    curves = {}
+    for method, runs in sorted(groups.items()):
+        lengths = {len(r) for _, r, _ in runs}
+        if len(lengths) != 1:
+            raise ValueError(f"{method}: runs of different lengths {sorted(lengths)}")
+        runs.sort(key=lambda run: run[0])
+        curves[method] = MethodCurves(
+            method,
+            tuple(seed for seed, _, _ in runs),
+            np.array([[r["num_samples"] for r in recs] for _, recs, _ in runs], dtype=float),
+            np.array([[int(r["solved"]) for r in recs] for _, recs, _ in runs], dtype=float),
+            tuple(runs[0][2]),
+        )
+    return curves
+
+
+def plot_methods(curves: dict[str, MethodCurves], path: Path, title: str = "") -> None:
+    """Mean curves with standard-error bands, one per method."""
+    fig, ax = plt.subplots(figsize=(6.5, 4.2), dpi=150)
+    for method, c in curves.items():
+        color = METHOD_COLORS.get(method)
+        ax.plot(c.mean_x, c.mean_y, label=f"{method} (n={len(c.seeds)})", color=color, lw=1.4)
+        ax.fill_between(c.mean_x, c.mean_y - c.stderr_y, c.mean_y + c.stderr_y, color=color,
+                        alpha=0.2, lw=0)  # fmt: skip
+    ax.set_xlabel("cumulative samples (a failure counts B)")
+    ax.set_ylabel("cumulative problems solved")
+    ax.spines[["top", "right"]].set_visible(False)
+    ax.legend(fontsize=7, frameon=False)
+    if title:
+        ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def markdown_table(curves: dict[str, MethodCurves]) -> str:
+    """Per method: solved at the baseline's total spend, total samples, total solved."""
+    baseline = next((curves[b] for b in BASELINES if b in curves), None)
+    budget = float(baseline.mean_x[-1]) if baseline is not None else None
+    header = (
+        "solved at the baseline's spend"
+        if budget is None
+        else (f"solved at {baseline.method}'s spend ({budget:,.0f} samples)")
+    )
+    lines = [
+        f"| method | seeds | {header} | total solved | total samples (mean ± s.e.) |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    for method, c in curves.items():
+        totals = c.samples.sum(axis=1)
+        se = totals.std(ddof=1) / math.sqrt(len(totals)) if len(totals) > 1 else 0.0
+        at = "-" if budget is None else f"{c.solved_at(budget):.1f}"
+        solved = c.solved.sum(axis=1)
+        solved_se = solved.std(ddof=1) / math.sqrt(len(solved)) if len(solved) > 1 else 0.0
+        lines.append(
+            f"| {method} | {len(c.seeds)} | {at} | {solved.mean():.1f} ± {solved_se:.1f} | "
+            f"{totals.mean():,.0f} ± {se:,.0f} |"
+        )
+    return "\n".join(lines)
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    """Write lifelong.png and lifelong.md into the multirun directory."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("multirun_dir", type=Path)
+    parser.add_argument("--out", type=Path, default=None, help="default: the multirun dir")
+    args = parser.parse_args(argv)
+    curves = read_runs(args.multirun_dir)
+    if not curves:
+        parser.exit(2, f"error: no finished lifelong run under {args.multirun_dir}\n")
+    out = args.out or args.multirun_dir
+    plot_methods(curves, out / "lifelong.png")
+    table = markdown_table(curves)
+    (out / "lifelong.md").write_text(table + "\n")
+    print(table)
+
+
+if __name__ == "__main__":
+    main()

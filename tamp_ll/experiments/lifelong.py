@@ -1,0 +1,644 @@
+"""`experiment=lifelong`: a stream of problems from several domains, samplers updated every U.
+
+The stream visits `lifelong.domains` (shuffled by the seed, or fixed), `problems_per_domain`
+problems of each as one block. Problems are planned in cycles of `update_every`; each cycle
+uses the samplers as they stood after the previous update, and after it every model whose
+key received new positives is updated by the configured strategy (`strategy=`). Problem i's
+task and planner generators come from (seed, i), so any prefix of a run is reproducible,
+and the problems of a cycle may be planned in parallel (`lifelong.workers`) with identical
+metrics.
+
+After every problem and every update the run's state is saved atomically under
+`workspace/` (stream position, counters, the bank with its optimizer states); the records
+of every problem are in `store/`. `resume=true` continues a run killed at any point.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import signal
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from omegaconf import DictConfig
+
+from tamp_ll.config.loading import ConfigError, load_option
+from tamp_ll.core.io import atomic_path, write_json_atomic
+from tamp_ll.core.keys import controller_key
+from tamp_ll.core.seeding import seed_everything
+from tamp_ll.experiments.common import (
+    RunContext,
+    RunInterrupted,
+    build_aux_norm_settings,
+    build_domain,
+    build_logger,
+    build_model_config,
+    build_nsrt_config,
+    build_planner_config,
+    build_sampler,
+    build_trainer_settings,
+    check_task_generation,
+    container,
+    instantiate,
+    positive_int,
+    summarize,
+)
+from tamp_ll.experiments.parallel import PlanRecipe, ProblemOutcome, plan_indices
+from tamp_ll.learning.aux_norm import config_key, load_or_estimate
+from tamp_ll.learning.dataset import ProblemStore, TransitionDataset
+from tamp_ll.learning.strategies import UpdateStrategy
+from tamp_ll.learning.updates import update_bank
+from tamp_ll.models.bank import NORM_DOMAIN_SEPARATOR, ModelBank
+from tamp_ll.samplers.base import LearnedSampler, required_models
+
+log = logging.getLogger(__name__)
+RESUMABLE = True
+STREAM = 3  # the lifelong stream's problem generators: problem_rngs(seed, index, STREAM)
+FORGETTING_STREAM = 1000  # + the domain's position in lifelong.domains: held-out problems
+DOMAIN_ORDERS = ("shuffled", "fixed")
+STATE_FILE = "state.json"
+FAULT_ENV = "TAMP_LL_FAULT"  # test hook: SIGKILL this process at a named point
+
+
+def fault_point(name: str) -> None:
+    """Kill the process here if the test hook asks for it (crash-and-resume tests)."""
+    if os.environ.get(FAULT_ENV) == name:
+        os.kill(os.getpid(), signal.SIGKILL)
+
+
+# ----- the stream -------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Stream:
+    """Which domain each stream index belongs to, and where the cycles end."""
+
+    names: tuple[str, ...]  # lifelong.domains, as configured
+    order: tuple[int, ...]  # positions into names, in visiting order
+    problems_per_domain: int
+    update_every: int
+
+    @property
+    def num_problems(self) -> int:
+        """Problems in the whole stream."""
+        return len(self.order) * self.problems_per_domain
+
+    @property
+    def num_cycles(self) -> int:
+        """Updates in the whole stream (one after every cycle)."""
+        return self.num_problems // self.update_every
+
+    def domain_of(self, index: int) -> str:
+        """The domain config name of problem `index`."""
+        return self.names[self.order[index // self.problems_per_domain]]
+
+    def block_of(self, index: int) -> int:
+        """The position (in visiting order) of problem `index`'s domain block."""
+        return index // self.problems_per_domain
+
+    def cycle_range(self, cycle: int) -> range:
+        """The stream indices of one cycle."""
+        return range(cycle * self.update_every, (cycle + 1) * self.update_every)
+
+
+def make_stream(lifelong: Any, seed: int) -> Stream:
+    """The stream: a pure function of the settings and the seed."""
+    names = tuple(str(n) for n in lifelong.domains)
+    if lifelong.domain_order == "shuffled":
+        order = tuple(int(i) for i in np.random.default_rng(seed).permutation(len(names)))
+    else:
+        order = tuple(range(len(names)))
+    return Stream(names, order, int(lifelong.problems_per_domain), int(lifelong.update_every))
+
+
+def validate(cfg: DictConfig) -> None:
+    """Stream sizes, domains, sampler and strategy, before anything runs."""
+    life = cfg.lifelong
+    names = [str(n) for n in life.domains]
+    if not names:
+        raise ConfigError("lifelong.domains is empty")
+    if len(set(names)) != len(names):
+        raise ConfigError(f"lifelong.domains lists a domain twice: {names}")
+    if life.domain_order not in DOMAIN_ORDERS:
+        raise ConfigError(
+            f"unknown lifelong.domain_order '{life.domain_order}' "
+            f"(choose from: {', '.join(DOMAIN_ORDERS)})"
+        )
+    per_domain = positive_int(cfg, "lifelong.problems_per_domain")
+    every = positive_int(cfg, "lifelong.update_every")
+    positive_int(cfg, "lifelong.workers")
+    positive_int(cfg, "lifelong.forgetting_problems")
+    positive_int(cfg, "lifelong.max_other_records", minimum=0)
+    if per_domain % every:
+        raise ConfigError(
+            f"lifelong.problems_per_domain ({per_domain}) must be a multiple of "
+            f"lifelong.update_every ({every}): cycles never straddle two domains"
+        )
+    build_strategy(cfg)
+    build_trainer_settings(cfg)
+    namespaces = set()
+    for name in names:
+        domain = build_domain(load_option("domain", name))
+        check_task_generation(domain, f"domain {name}")
+        namespaces.add(domain.sampler_namespace)
+        sampler = build_sampler(cfg.sampler, domain)
+        if isinstance(sampler, LearnedSampler) and sampler.bank is not None:
+            raise ConfigError(
+                "experiment=lifelong learns its own samplers: leave sampler.checkpoint null"
+            )
+    if len(namespaces) > 1:
+        raise ConfigError(
+            f"lifelong.domains mixes domain families ({', '.join(sorted(namespaces))}); "
+            "their controllers cannot share models"
+        )
+
+
+def build_strategy(cfg: DictConfig) -> UpdateStrategy:
+    """The configured update strategy."""
+    strategy = instantiate(cfg.strategy, "strategy")
+    if not isinstance(strategy, UpdateStrategy):
+        raise ConfigError(f"strategy {type(strategy).__name__} is not an UpdateStrategy")
+    return strategy
+
+
+# ----- the workspace ----------------------------------------------------------------------
+@dataclass
+class StreamState:
+    """Where the stream stands; saved atomically after every problem and update."""
+
+    problems_done: int = 0
+    updates_done: int = 0
+    forgetting_done: int = 0  # forgetting.jsonl lines written
+    cumulative_samples: int = 0
+    cumulative_solved: int = 0
+    bank_file: str | None = None
+    train_s: float = 0.0
+    planning_s: float = 0.0
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+class Workspace:
+    """The run's resumable state: counters, the current bank, the problem store, the logs."""
+
+    def __init__(self, run_dir: Path) -> None:
+        self.run_dir = run_dir
+        self.folder = run_dir / "workspace"
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.store = ProblemStore(run_dir / "store")
+        self.metrics = run_dir / "metrics.jsonl"
+        self.cycles = run_dir / "cycles.jsonl"
+        self.forgetting = run_dir / "forgetting.jsonl"
+
+    def load_state(self) -> StreamState:
+        """The saved state (a fresh one for a new run)."""
+        path = self.folder / STATE_FILE
+        if not path.exists():
+            return StreamState()
+        return StreamState(**json.loads(path.read_text()))
+
+    def save_state(self, state: StreamState) -> None:
+        """Atomically."""
+        write_json_atomic(self.folder / STATE_FILE, state.__dict__)
+
+    def save_bank(self, bank: ModelBank, updates_done: int) -> str:
+        """A new bank file for this many updates (the previous one is kept until committed)."""
+        import torch
+
+        name = f"bank-{updates_done:04d}.pt"
+        with atomic_path(self.folder / name) as tmp:
+            torch.save(bank.state(), tmp)
+            fault_point(f"bank-written:{updates_done - 1}")
+        return name
+
+    def drop_old_banks(self, keep: str | None) -> None:
+        """Delete bank files other than the committed one, and half-written ones."""
+        for path in [*self.folder.glob("bank-*.pt"), *self.folder.glob(".bank-*.tmp")]:
+            if path.name != keep:
+                path.unlink()
+
+    def restore(self, state: StreamState) -> None:
+        """Cut every log and the store back to what `state` committed."""
+        self.store.truncate(state.problems_done)
+        _truncate_jsonl(self.metrics, state.problems_done)
+        _truncate_jsonl(self.cycles, state.updates_done)
+        _truncate_jsonl(self.forgetting, state.forgetting_done)
+        self.drop_old_banks(state.bank_file)
+
+
+def _truncate_jsonl(path: Path, keep: int) -> None:
+    """Keep the first `keep` complete lines of a JSON-lines file (a torn last line goes)."""
+    if not path.exists():
+        return
+    lines = [ln for ln in path.read_text().splitlines(keepends=True) if ln.endswith("\n")]
+    if len(lines) != keep or path.stat().st_size != sum(len(ln) for ln in lines):
+        with path.open("w") as f:
+            f.writelines(lines[:keep])
+
+
+def _append_jsonl(path: Path, record: dict[str, Any]) -> None:
+    with path.open("a") as f:
+        f.write(json.dumps(record, sort_keys=True) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
+
+
+# ----- running ----------------------------------------------------------------------------
+@dataclass
+class Lifelong:
+    """Everything one run of the stream holds."""
+
+    cfg: DictConfig
+    ctx: RunContext
+    stream: Stream
+    nodes: dict[str, dict[str, Any]]  # domain config name -> resolved domain config
+    controllers: dict[str, Any]
+    specs: list[Any]
+    strategy: UpdateStrategy
+    workspace: Workspace
+    positives: str
+
+    @property
+    def learns(self) -> bool:
+        """Whether the sampler has models to update."""
+        return bool(self.specs)
+
+
+def prepare(cfg: DictConfig, ctx: RunContext) -> Lifelong:
+    """Build the stream, the domains' configs, the sampler's needs and the workspace."""
+    stream = make_stream(cfg.lifelong, ctx.seed)
+    nodes = {name: container(load_option("domain", name)) for name in stream.names}
+    controllers: dict[str, Any] = {}
+    specs: list[Any] = []
+    for node in nodes.values():
+        domain = build_domain(node)
+        controllers.update({controller_key(domain, c): c for c in domain.controllers})
+        sampler = build_sampler(cfg.sampler, domain)
+        specs = specs or list(required_models(sampler))
+        close = getattr(domain, "close", None)
+        if close is not None:
+            close()
+    positives = "positive" if cfg.lifelong.partial_plan_positives else "success"
+    return Lifelong(
+        cfg,
+        ctx,
+        stream,
+        nodes,
+        controllers,
+        specs,
+        build_strategy(cfg),
+        Workspace(ctx.run_dir),
+        positives,
+    )
+
+
+def new_bank(run: Lifelong) -> ModelBank:
+    """An empty bank with the aux normalization of every domain of the stream."""
+    cfg, seed = run.cfg, run.ctx.seed
+    norms: dict[str, list[float]] = {}
+    if run.learns:
+        settings = build_aux_norm_settings(cfg)
+        for node in run.nodes.values():
+            domain = build_domain(node)
+            estimate, _, _ = load_or_estimate(
+                domain, seed, cfg.aux_norm.cache_dir, settings, config_key(domain, node)
+            )
+            for key, value in estimate.items():
+                norms[f"{domain.name}{NORM_DOMAIN_SEPARATOR}{key}"] = value.tolist()
+            close = getattr(domain, "close", None)
+            if close is not None:
+                close()
+    return ModelBank(
+        container(cfg.model),
+        container(cfg.nsrt),
+        norms,
+        seed,
+        meta={"experiment": "lifelong", "stream": list(run.stream.names)},
+    )
+
+
+def recipe_for(run: Lifelong, name: str, bank: ModelBank) -> PlanRecipe:
+    """How workers rebuild the planner of one domain with the current samplers."""
+    life = run.cfg.lifelong
+    return PlanRecipe(
+        domain=run.nodes[name],
+        sampler=container(run.cfg.sampler),
+        planner=container(run.cfg.planner),
+        bank_state=bank.state() if run.learns else None,
+        record_transitions=True,
+        include_failures=True,
+        max_other_records=int(life.max_other_records),
+        torch_threads=run.cfg.torch_threads,
+    )
+
+
+def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
+    """Plan the stream, updating the samplers after every cycle; resumable."""
+    seed_everything(ctx.seed, cfg.torch_threads)
+    build_model_config(cfg)
+    build_nsrt_config(cfg)
+    build_planner_config(cfg)
+    trainer = build_trainer_settings(cfg)
+    life = prepare(cfg, ctx)
+    workspace = life.workspace
+    state = workspace.load_state()
+    workspace.restore(state)
+    bank = ModelBank.load(workspace.folder / state.bank_file) if state.bank_file else new_bank(life)
+    data = workspace.store.load(0, state.problems_done)
+    logger = build_logger(cfg, ctx.run_dir)
+    for record in _read_jsonl(workspace.metrics):  # a resumed run's curves start complete
+        logger.log(record, step=record["index"])
+    stream = life.stream
+    log.info(
+        "lifelong: %d domains x %d problems, update every %d, order %s%s",
+        len(stream.order),
+        stream.problems_per_domain,
+        stream.update_every,
+        [stream.names[i] for i in stream.order],
+        f"; resuming at problem {state.problems_done}" if state.problems_done else "",
+    )
+    status = "success"
+    try:
+        for cycle in range(stream.num_cycles):
+            indices = stream.cycle_range(cycle)
+            if state.updates_done <= cycle:
+                todo = [i for i in indices if i >= state.problems_done]
+                if todo:
+                    _plan_cycle(life, bank, state, data, todo, cycle, logger)
+                _update(life, bank, state, data, cycle, trainer)
+            if cfg.lifelong.forgetting_eval and indices.stop % stream.problems_per_domain == 0:
+                _forgetting(life, bank, state, stream.block_of(indices.stop - 1))
+        summary = write_outputs(life, state)
+        logger.log_summary(summary)
+    except KeyboardInterrupt as exc:
+        status = "interrupted"
+        raise RunInterrupted(
+            f"interrupted after {state.problems_done} of {stream.num_problems} problems and "
+            f"{state.updates_done} updates; continue with resume=true "
+            f"hydra.run.dir={ctx.run_dir}"
+        ) from exc
+    finally:
+        logger.finish(status)
+    return summary
+
+
+def _plan_cycle(
+    run: Lifelong,
+    bank: ModelBank,
+    state: StreamState,
+    data: TransitionDataset,
+    todo: list[int],
+    cycle: int,
+    logger: Any,
+) -> None:
+    """Plan the cycle's remaining problems with the samplers of the last update."""
+    workspace, stream = run.workspace, run.stream
+    by_domain: dict[str, list[int]] = {}
+    for index in todo:
+        by_domain.setdefault(stream.domain_of(index), []).append(index)
+    started = time.perf_counter()
+
+    def commit(outcome: ProblemOutcome) -> None:
+        workspace.store.write(outcome.index, outcome.transitions)
+        fault_point(f"planned:{outcome.index}")
+        data.add(outcome.transitions)
+        state.cumulative_samples += outcome.record["num_samples"]
+        state.cumulative_solved += int(outcome.record["solved"])
+        record = {
+            **outcome.record,
+            "domain": stream.domain_of(outcome.index),
+            "cycle": cycle,
+            "cumulative_samples": state.cumulative_samples,
+            "cumulative_solved": state.cumulative_solved,
+            **run.ctx.identity,
+        }
+        _append_jsonl(workspace.metrics, record)
+        fault_point(f"metrics:{outcome.index}")
+        logger.log(record, step=outcome.index)
+        state.problems_done = outcome.index + 1
+        state.planning_s += outcome.record["timings"]["total_s"]
+        workspace.save_state(state)
+
+    for name, indices in by_domain.items():
+        plan_indices(
+            recipe_for(run, name, bank),
+            run.ctx.seed,
+            STREAM,
+            indices,
+            workers=int(run.cfg.lifelong.workers),
+            on_outcome=commit,
+        )
+    done = sum(1 for i in todo if i < state.problems_done)
+    log.info(
+        "cycle %d (%s): planned %d problems in %.0f s; %d solved so far, %d samples",
+        cycle,
+        stream.domain_of(todo[0]),
+        done,
+        time.perf_counter() - started,
+        state.cumulative_solved,
+        state.cumulative_samples,
+    )
+
+
+def _update(
+    run: Lifelong,
+    bank: ModelBank,
+    state: StreamState,
+    data: TransitionDataset,
+    cycle: int,
+    trainer: Any,
+) -> None:
+    """Update the models after a cycle; commit the bank, the cycle record and the state."""
+    workspace, stream = run.workspace, run.stream
+    indices = stream.cycle_range(cycle)
+    started = time.perf_counter()
+    reports = []
+    if run.learns:
+        new = data.problems_in(indices.start, indices.stop)
+        old = data.problems_below(indices.start)
+        reports = update_bank(
+            bank,
+            new,
+            old,
+            run.specs,
+            run.controllers,
+            run.strategy,
+            positives=run.positives,
+            trainer=trainer,
+            salt=f"cycle{cycle}",
+        )
+        fault_point(f"trained:{cycle}")
+    seconds = time.perf_counter() - started
+    bank_file = workspace.save_bank(bank, cycle + 1) if run.learns else None
+    fault_point(f"bank-saved:{cycle}")
+    record = {
+        "cycle": cycle,
+        "after_problem": indices.stop - 1,
+        "domain": stream.domain_of(indices.start),
+        "strategy": run.strategy.name,
+        "models_updated": len(reports),
+        "models": [r.__dict__ for r in reports],
+        "records_new": sum(r.new_records for r in reports),
+        "records_old": sum(r.old_records for r in reports),
+        "gradient_steps": sum(r.steps for r in reports),
+        "train_s": seconds,
+        **run.ctx.identity,
+    }
+    _append_jsonl(workspace.cycles, record)
+    fault_point(f"cycle-logged:{cycle}")
+    state.updates_done = cycle + 1
+    state.train_s += seconds
+    state.bank_file = bank_file
+    workspace.save_state(state)
+    workspace.drop_old_banks(bank_file)
+    if reports:
+        log.info(
+            "update %d: %d models, %d gradient steps, %.1f s",
+            cycle,
+            len(reports),
+            record["gradient_steps"],
+            seconds,
+        )
+
+
+def _forgetting(run: Lifelong, bank: ModelBank, state: StreamState, block: int) -> None:
+    """After a domain's block: plan held-out problems of every domain seen so far."""
+    stream, workspace = run.stream, run.workspace
+    seen = [stream.names[i] for i in stream.order[: block + 1]]
+    # Block b writes one line per domain seen so far: b + 1 lines, (b + 1)(b + 2) / 2 in all.
+    written_before = block * (block + 1) // 2
+    if state.forgetting_done >= written_before + len(seen):
+        return
+    for name in seen[state.forgetting_done - written_before :]:
+        position = stream.names.index(name)
+        outcomes = plan_indices(
+            recipe_for(run, name, bank),
+            run.ctx.seed,
+            FORGETTING_STREAM + position,
+            range(int(run.cfg.lifelong.forgetting_problems)),
+            workers=int(run.cfg.lifelong.workers),
+        )
+        summary = summarize([o.record for o in outcomes], 0.0)
+        _append_jsonl(
+            workspace.forgetting,
+            {
+                "after_block": block,
+                "after_domain": stream.names[stream.order[block]],
+                "eval_domain": name,
+                "num_problems": summary["num_problems"],
+                "num_solved": summary["num_solved"],
+                "solve_rate": summary["solve_rate"],
+                "samples_per_problem": summary["mean_samples_per_attempted"],
+                "mean_samples_per_solved": summary["mean_samples_per_solved"],
+                **run.ctx.identity,
+            },
+        )
+        state.forgetting_done += 1
+        workspace.save_state(state)
+
+
+def _read_jsonl(path: Path) -> list[dict[str, Any]]:
+    if not path.exists():
+        return []
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+# ----- outputs ----------------------------------------------------------------------------
+def write_outputs(run: Lifelong, state: StreamState) -> dict[str, Any]:
+    """summary.json, lifelong.png and (with forgetting_eval) forgetting.md."""
+    workspace, stream, ctx = run.workspace, run.stream, run.ctx
+    records = _read_jsonl(workspace.metrics)
+    cycles = _read_jsonl(workspace.cycles)
+    per_domain = {}
+    for name in stream.names:
+        rows = [r for r in records if r["domain"] == name]
+        if rows:
+            per_domain[name] = summarize(rows, 0.0)
+    summary = {
+        "experiment": "lifelong",
+        "method": method_label(ctx.choices),
+        "sampler": ctx.choices.get("sampler"),
+        "strategy": ctx.choices.get("strategy"),
+        "domain_order": [stream.names[i] for i in stream.order],
+        "problems_per_domain": stream.problems_per_domain,
+        "update_every": stream.update_every,
+        **summarize(records, 0.0),
+        "domains": per_domain,
+        "total_train_s": state.train_s,
+        "total_planning_s": state.planning_s,
+        "num_updates": len(cycles),
+        "gradient_steps": sum(c["gradient_steps"] for c in cycles),
+        **ctx.identity,
+    }
+    forgetting = _read_jsonl(workspace.forgetting)
+    if forgetting:
+        table = forgetting_table(forgetting)
+        (ctx.run_dir / "forgetting.md").write_text(table + "\n")
+        summary["forgetting"] = forgetting_summary(forgetting)
+    write_json_atomic(ctx.run_dir / "summary.json", summary)
+    from tamp_ll.analysis.lifelong import plot_run
+
+    plot_run(
+        records,
+        [stream.names[i] for i in stream.order],
+        ctx.run_dir / "lifelong.png",
+        title=f"{summary['method']}, seed {ctx.seed}",
+    )
+    log.info(
+        "lifelong %s: solved %d of %d, %d samples, train %.0f s, planning %.0f s",
+        summary["method"],
+        summary["num_solved"],
+        summary["num_problems"],
+        summary["total_samples"],
+        state.train_s,
+        state.planning_s,
+    )
+    return summary
+
+
+def method_label(choices: dict[str, str]) -> str:
+    """`sampler+strategy` (uniform learns nothing: just `uniform`)."""
+    sampler = choices.get("sampler", "sampler")
+    weighting = choices.get("sampler/weighting")
+    if weighting and weighting != "geometric":
+        sampler = f"{sampler}@{weighting}"
+    if sampler in ("uniform", "handcrafted"):
+        return sampler
+    return f"{sampler}+{choices.get('strategy', 'strategy')}"
+
+
+def forgetting_summary(lines: list[dict[str, Any]]) -> dict[str, Any]:
+    """Per domain: samples per problem right after its block and at the end of the stream."""
+    last_block = max(line["after_block"] for line in lines)
+    out = {}
+    for line in lines:
+        name = line["eval_domain"]
+        entry = out.setdefault(name, {})
+        if line["after_domain"] == name:
+            entry["after_learning"] = line["samples_per_problem"]
+            entry["solve_rate_after_learning"] = line["solve_rate"]
+        if line["after_block"] == last_block:
+            entry["at_end"] = line["samples_per_problem"]
+            entry["solve_rate_at_end"] = line["solve_rate"]
+    return out
+
+
+def forgetting_table(lines: list[dict[str, Any]]) -> str:
+    """Markdown: samples per held-out problem right after learning a domain and at the end."""
+    rows = [
+        "| domain | right after its block | at the end | change | solved after / at end |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    for name, entry in forgetting_summary(lines).items():
+        after, end = entry.get("after_learning"), entry.get("at_end")
+        change = "-" if after is None or end is None else f"{(end - after) / after:+.0%}"
+        rate_after = entry.get("solve_rate_after_learning", 0.0)
+        rates = f"{rate_after:.0%} / {entry.get('solve_rate_at_end', 0.0):.0%}"
+        rows.append(
+            f"| {name} | {after:,.0f} | {end:,.0f} | {change} | {rates} |"
+            if after is not None and end is not None
+            else f"| {name} | - | - | - | {rates} |"
+        )
+    return "\n".join(rows)

@@ -1,0 +1,198 @@
+"""experiment=lifelong on a tiny stream: outputs, determinism, workers, kill-and-resume."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from omegaconf import OmegaConf
+
+from tamp_ll.analysis import lifelong as analysis
+from tamp_ll.core.seeding import problem_rngs
+from tamp_ll.experiments.lifelong import STREAM, make_stream
+from tamp_ll.models.bank import ModelBank
+
+REPO = Path(__file__).resolve().parents[2]
+TINY = [
+    "experiment=lifelong",
+    "lifelong.domains=[books,boxes]",
+    "lifelong.domain_order=fixed",
+    "lifelong.problems_per_domain=4",
+    "lifelong.update_every=2",
+    "lifelong.max_other_records=20",
+    "planner.max_samples_total=400",
+    "planner.max_samples_per_step=40",
+    "model.hidden_dim=32",
+    "model.num_diffusion_steps=10",
+    "model.epochs=8",
+    "model.replay_epochs=3",
+    "model.candidate_batch_size=8",
+    "aux_norm.num_problems=2",
+    "aux_norm.states_per_problem=10",
+    "aux_norm.num_pairs=2000",
+    "progress=false",
+    "seed=0",
+]
+
+
+def run(run_dir: Path, *extra: str, env: dict | None = None, check: bool = True):
+    cache = run_dir.parent / "cache"
+    cmd = [sys.executable, "-m", "tamp_ll.run", *TINY, f"aux_norm.cache_dir={cache}",
+           f"hydra.run.dir={run_dir}", *extra]  # fmt: skip
+    proc = subprocess.run(
+        cmd,
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        env={**os.environ, **(env or {})},
+    )
+    if check and proc.returncode != 0:
+        raise AssertionError(f"exit {proc.returncode}:\n{proc.stderr[-3000:]}")
+    return proc
+
+
+def jsonl(path: Path) -> list[dict]:
+    return [json.loads(line) for line in path.read_text().splitlines()]
+
+
+def stable(records: list[dict], drop=("timings", "run_id", "seconds", "train_s")) -> list[dict]:
+    """Records without what may differ between equal runs (timings, the run id)."""
+
+    def clean(value):
+        if isinstance(value, dict):
+            return {k: clean(v) for k, v in value.items() if k not in drop}
+        if isinstance(value, list):
+            return [clean(v) for v in value]
+        return value
+
+    return [clean(r) for r in records]
+
+
+def final_bank(run_dir: Path) -> ModelBank:
+    state = json.loads((run_dir / "workspace" / "state.json").read_text())
+    return ModelBank.load(run_dir / "workspace" / state["bank_file"])
+
+
+def assert_same_banks(a: ModelBank, b: ModelBank) -> None:
+    assert [(k, key) for k, key, _ in a.models()] == [(k, key) for k, key, _ in b.models()]
+    for (_, _, ma), (_, _, mb) in zip(a.models(), b.models(), strict=True):
+        for name, tensor in ma.state_dict().items():
+            torch.testing.assert_close(tensor, mb.state_dict()[name], rtol=0, atol=0)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory) -> Path:
+    run_dir = tmp_path_factory.mktemp("lifelong") / "reference"
+    run(run_dir)
+    return run_dir
+
+
+def test_stream_order_and_problems_are_a_pure_function_of_seed_and_index():
+    settings = OmegaConf.create(
+        {
+            "domains": ["books", "cups", "boxes"],
+            "domain_order": "shuffled",
+            "problems_per_domain": 4,
+            "update_every": 2,
+        }  # fmt: skip
+    )
+    a, b = make_stream(settings, 7), make_stream(settings, 7)
+    assert a == b and sorted(a.order) == [0, 1, 2]
+    assert make_stream(settings, 8).order != a.order or make_stream(settings, 9).order != a.order
+    assert [a.domain_of(i) for i in range(12)] == [n for i in a.order for n in [a.names[i]] * 4]
+    assert list(a.cycle_range(3)) == [6, 7] and a.num_cycles == 6
+    first = problem_rngs(0, 5, STREAM)[0].random(3)
+    np.testing.assert_array_equal(first, problem_rngs(0, 5, STREAM)[0].random(3))
+
+
+def test_outputs_of_a_tiny_stream(reference):
+    metrics = jsonl(reference / "metrics.jsonl")
+    assert [r["index"] for r in metrics] == list(range(8))
+    assert [r["domain"] for r in metrics] == ["books"] * 4 + ["boxes"] * 4
+    assert [r["cycle"] for r in metrics] == [0, 0, 1, 1, 2, 2, 3, 3]
+    assert np.cumsum([r["num_samples"] for r in metrics]).tolist() == [
+        r["cumulative_samples"] for r in metrics
+    ]
+    assert np.cumsum([r["solved"] for r in metrics]).tolist() == [
+        r["cumulative_solved"] for r in metrics
+    ]
+    assert all(r["num_samples"] == 400 for r in metrics if not r["solved"])
+    cycles = jsonl(reference / "cycles.jsonl")
+    assert [c["cycle"] for c in cycles] == [0, 1, 2, 3]
+    assert cycles[0]["models"] and all(m["fresh"] for m in cycles[0]["models"])
+    assert all(c["strategy"] == "replay" for c in cycles)
+    later = [m for c in cycles[1:] for m in c["models"] if not m["fresh"]]
+    assert later and all(m["epochs"] == 3 for m in later)  # replay updates: replay_epochs
+    summary = json.loads((reference / "summary.json").read_text())
+    assert summary["method"] == "mixture+replay" and summary["num_problems"] == 8
+    assert set(summary["domains"]) == {"books", "boxes"} and summary["num_updates"] == 4
+    assert (reference / "lifelong.png").read_bytes()[:4] == b"\x89PNG"
+    assert len(list((reference / "store").glob("problem-*.npz"))) == 8
+
+
+def test_two_workers_give_identical_metrics(reference, tmp_path):
+    run(tmp_path / "workers", "lifelong.workers=2")
+    assert stable(jsonl(tmp_path / "workers" / "metrics.jsonl")) == stable(
+        jsonl(reference / "metrics.jsonl")
+    )
+    assert_same_banks(final_bank(tmp_path / "workers"), final_bank(reference))
+
+
+@pytest.mark.parametrize("point", ["planned:1", "trained:1", "bank-written:2", "cycle-logged:2"])
+def test_killed_anywhere_and_resumed_equals_an_uninterrupted_run(point, reference, tmp_path):
+    run_dir = tmp_path / "killed"
+    killed = run(run_dir, env={"TAMP_LL_FAULT": point}, check=False)
+    assert killed.returncode == -9, killed.stderr[-2000:]
+    refused = run(run_dir, check=False)
+    assert refused.returncode == 2 and "resume=true" in refused.stderr
+    run(run_dir, "resume=true")
+    assert stable(jsonl(run_dir / "metrics.jsonl")) == stable(jsonl(reference / "metrics.jsonl"))
+    assert stable(jsonl(run_dir / "cycles.jsonl")) == stable(jsonl(reference / "cycles.jsonl"))
+    assert_same_banks(final_bank(run_dir), final_bank(reference))
+    assert not list((run_dir / "workspace").glob(".*tmp"))
+
+
+def test_resume_refuses_a_changed_config(reference, tmp_path):
+    proc = run(reference, "resume=true", "model.epochs=9", check=False)
+    assert (
+        proc.returncode == 2 and "config differs" in proc.stderr and "model.epochs" in proc.stderr
+    )
+
+
+def test_aggregating_hand_made_runs(tmp_path):
+    def fake(name, method, seed, samples, solved):
+        folder = tmp_path / name
+        folder.mkdir()
+        records = [
+            {"index": i, "domain": "books", "num_samples": s, "solved": v}
+            for i, (s, v) in enumerate(zip(samples, solved, strict=True))
+        ]
+        (folder / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in records))
+        summary = {"experiment": "lifelong", "method": method, "seed": seed,
+                   "domain_order": ["books"]}  # fmt: skip
+        (folder / "summary.json").write_text(json.dumps(summary))
+
+    fake("u0", "uniform", 0, [100, 100], [1, 0])
+    fake("u1", "uniform", 1, [300, 100], [1, 1])
+    fake("m0", "mixture+replay", 0, [50, 50], [1, 1])
+    fake("m1", "mixture+replay", 1, [150, 50], [1, 0])
+    curves = analysis.read_runs(tmp_path)
+    assert list(curves) == ["mixture+replay", "uniform"]
+    uniform = curves["uniform"]
+    np.testing.assert_allclose(uniform.mean_x, [200, 300])
+    np.testing.assert_allclose(uniform.mean_y, [1, 1.5])
+    np.testing.assert_allclose(uniform.stderr_y, [0, 0.5])  # cumulative solved 1,1 | 1,2
+    mixture = curves["mixture+replay"]
+    # Uniform spent 300 in all; the mixture's mean curve reaches 1.5 solved at 150.
+    assert mixture.solved_at(300.0) == pytest.approx(1.5)
+    assert mixture.solved_at(50.0) == pytest.approx(0.5)
+    table = analysis.markdown_table(curves).splitlines()
+    assert "uniform's spend (300 samples)" in table[0]
+    assert table[2] == "| mixture+replay | 2 | 1.5 | 1.5 ± 0.5 | 150 ± 50 |"
+    analysis.main([str(tmp_path)])
+    assert (tmp_path / "lifelong.png").exists() and (tmp_path / "lifelong.md").exists()
