@@ -5,7 +5,8 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 export WANDB_MODE ?= offline
 
-.PHONY: setup run test lint format clean calibrate gallery
+.PHONY: setup run solve test lint format check-install bench calibrate calibrate-household \
+	gallery gallery-household lifelong-small study-small clean
 
 setup: $(STAMP)
 
@@ -15,7 +16,12 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev]'
 	touch $(STAMP)
 
+# The main job: a short lifelong stream (mixture + replay on books then boxes).
 run: setup
+	$(PY) -m tamp_ll.run experiment=lifelong lifelong=demo seed=0
+
+# Plan 20 books problems with the uniform sampler.
+solve: setup
 	$(PY) -m tamp_ll.run experiment=solve domain=books sampler=uniform num_problems=20 seed=0
 
 test: setup
@@ -29,6 +35,20 @@ format: setup
 	$(VENV)/bin/ruff check --fix tamp_ll tests
 	$(VENV)/bin/ruff format tamp_ll tests
 
+# A non-editable copy of the package (configs are package data) must run from anywhere.
+check-install: setup
+	rm -rf build/check-install && mkdir -p build/check-install
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation \
+		--target build/check-install/site .
+	cd build/check-install && PYTHONPATH=site ../../$(PY) -c \
+		"import tamp_ll, sys; assert 'check-install/site' in tamp_ll.__file__, tamp_ll.__file__"
+	cd build/check-install && PYTHONPATH=site ../../$(PY) -m tamp_ll.run experiment=solve \
+		num_problems=1 progress=false hydra.run.dir=run
+	test -s build/check-install/run/summary.json
+
+bench: setup
+	$(PY) -m tamp_ll.run experiment=benchmark
+
 # Uniform-sampler calibration of the five planar domains (docs/planar_suite.md).
 CALIBRATION_DIR ?= multirun/calibration
 calibrate: setup
@@ -38,9 +58,22 @@ calibrate: setup
 		hydra/launcher=joblib hydra.launcher.n_jobs=2 hydra.sweep.dir=$(CALIBRATION_DIR)
 	$(PY) -m tamp_ll.analysis.calibration $(CALIBRATION_DIR)
 
+# Hand-crafted-sampler calibration of the ten household families (docs/household.md).
+HOUSEHOLD_CALIBRATION_DIR ?= multirun/calibration_household
+HOUSEHOLD_FAMILIES := household/boxing_books_up_for_storage,household/collecting_aluminum_cans,household/locking_every_door,household/locking_every_window,household/organizing_file_cabinet,household/polishing_furniture,household/putting_leftovers_away,household/re_shelving_library_books,household/throwing_away_leftovers,household/unpacking_suitcase
+calibrate-household: setup
+	rm -rf $(HOUSEHOLD_CALIBRATION_DIR)
+	$(PY) -m tamp_ll.run -m experiment=solve domain=$(HOUSEHOLD_FAMILIES) \
+		sampler=handcrafted num_problems=48 seed=0 progress=false render_plans=0 \
+		hydra/launcher=joblib hydra.launcher.n_jobs=2 hydra.sweep.dir=$(HOUSEHOLD_CALIBRATION_DIR)
+	$(PY) -m tamp_ll.analysis.calibration $(HOUSEHOLD_CALIBRATION_DIR)
+
 gallery: setup
 	$(PY) -m tamp_ll.analysis.gallery --out docs/gallery
 
+gallery-household: setup
+	$(PY) -m tamp_ll.analysis.gallery --household --out docs/household
+
 clean:
-	rm -rf $(VENV) outputs multirun wandb .pytest_cache .ruff_cache
+	rm -rf $(VENV) outputs multirun wandb build .pytest_cache .ruff_cache
 	find . -name __pycache__ -type d -prune -exec rm -rf {} +

@@ -14,6 +14,7 @@ defaults:
   - trainer: cpu
   - _self_
   - experiment: solve
+  - study: null       # presets of the offline study: study=small | paper | ablations
 
 hydra:
   run:

@@ -44,11 +44,12 @@ def hydra_error_line(exc: BaseException) -> str:
 
 
 # ----- config options by name -------------------------------------------------------------
-def load_option(group: str, name: str) -> DictConfig:
+def load_option(group: str, name: str, extra: list[str] | None = None) -> DictConfig:
     """The config node of one option of a group (`sampler`, `domain`), by name.
 
-    Composes the primary config with `<group>=<name>`, so options added through Hydra's
-    search path (`hydra.searchpath=[...]`) resolve as they do on the command line.
+    Composes the primary config with `<group>=<name>` (and `extra` overrides, such as a
+    nested `sampler/weighting=...`), so options added through Hydra's search path
+    (`hydra.searchpath=[...]`) resolve as they do on the command line.
     """
     from hydra import compose, initialize_config_module
     from hydra.core.global_hydra import GlobalHydra
@@ -57,7 +58,7 @@ def load_option(group: str, name: str) -> DictConfig:
     from tamp_ll.config.schema import register_schemas
 
     register_schemas()
-    overrides = [f"{group}={name}"]
+    overrides = [f"{group}={name}", *(extra or [])]
     config_name = CONFIG_NAME
     if HydraConfig.initialized():
         hydra_cfg = HydraConfig.get()

@@ -111,6 +111,7 @@ class ComposedJob:
     run_dir: Path
     sweep_dir: Path
     experiment: str
+    sweeper_params: dict[str, str]  # hydra.sweeper.params (sweeps a config defines)
 
 
 def compose_job(line: CommandLine, overrides: Sequence[str]) -> ComposedJob:
@@ -135,23 +136,40 @@ def compose_job(line: CommandLine, overrides: Sequence[str]) -> ComposedJob:
             run_dir = str(OmegaConf.select(cfg, "hydra.run.dir"))
             sweep_dir = str(OmegaConf.select(cfg, "hydra.sweep.dir"))
             experiment = str(cfg.hydra.runtime.choices.get("experiment"))
+            params = OmegaConf.select(cfg, "hydra.sweeper.params") or {}
+            sweeper_params = {str(k): str(v) for k, v in params.items()}
     except ConfigError:
         raise
     except Exception as exc:  # noqa: BLE001 - Hydra and OmegaConf raise many types
         raise ConfigError(hydra_error_line(exc)) from exc
     finally:
         GlobalHydra.instance().clear()
-    return ComposedJob(OmegaConf.create(job), Path(run_dir), Path(sweep_dir), experiment)
+    return ComposedJob(
+        OmegaConf.create(job), Path(run_dir), Path(sweep_dir), experiment, sweeper_params
+    )
 
 
-def sweep_jobs(overrides: Sequence[str]) -> list[list[str]]:
-    """The override list of every job of a multirun, in Hydra's order."""
+def sweep_jobs(line: CommandLine) -> list[list[str]]:
+    """The override list of every job of a multirun, in Hydra's order.
+
+    Sweeps a config defines (`hydra.sweeper.params`, e.g. `study=small`) come first and the
+    command line's overrides after them, as Hydra's basic sweeper does.
+    """
     from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
     from hydra.core.override_parser.overrides_parser import OverridesParser
 
+    parser = OverridesParser.create()
     try:
-        parsed = OverridesParser.create().parse_overrides(list(overrides))
-        batches = BasicSweeper.split_arguments(parsed, None)
+        parsed = parser.parse_overrides(list(line.overrides))
+    except Exception as exc:  # noqa: BLE001
+        raise ConfigError(hydra_error_line(exc)) from exc
+    fixed = [o.input_line for o in parsed if not o.is_sweep_override()]
+    params = compose_job(line, fixed).sweeper_params
+    given = {o.get_key_element() for o in parsed}
+    from_config = [f"{k}={v}" for k, v in params.items() if k not in given]
+    try:
+        everything = parser.parse_overrides(from_config + list(line.overrides))
+        batches = BasicSweeper.split_arguments(everything, None)
     except Exception as exc:  # noqa: BLE001
         raise ConfigError(hydra_error_line(exc)) from exc
     return [job for batch in batches for job in batch]
@@ -215,7 +233,7 @@ def preflight(line: CommandLine) -> Preflight:
             raise ConfigError(str(exc)) from exc
         return Preflight([*line.overrides, f"hydra.run.dir={job.run_dir}"], claim=held)
     sweep_dir: Path | None = None
-    for overrides in sweep_jobs(line.overrides):
+    for overrides in sweep_jobs(line):
         job = compose_job(line, overrides)
         validate_job(job.cfg)
         if bool(job.cfg.resume):
@@ -289,7 +307,7 @@ def run_job(cfg: DictConfig) -> Any:
         # Configuration problems found at run time, corrupt files, a full disk: one line
         # on stderr; the traceback goes to the run's log.
         message = _failure_line(exc, run_dir)
-        log.error("run failed: %s", message, exc_info=True)
+        _log_traceback(run_dir / f"{hydra_cfg.job.name}.log")
         held.set_status("failed", message=message)
         if multirun:
             return None
@@ -306,6 +324,17 @@ def run_job(cfg: DictConfig) -> Any:
     held.set_status("finished", finished=time.strftime("%Y-%m-%dT%H:%M:%S"))
     value = summary.get("solve_rate") if isinstance(summary, dict) else None
     return float(value) if isinstance(value, int | float) else None
+
+
+def _log_traceback(path: Path) -> None:
+    """The current exception's traceback into the run's log file (not the console)."""
+    import traceback
+
+    try:
+        with path.open("a") as f:
+            traceback.print_exc(file=f)
+    except OSError:
+        pass  # a full disk: the one-line message is all we can give
 
 
 def _failure_line(exc: BaseException, run_dir: Path) -> str:

@@ -10,6 +10,8 @@ models fitted on every domain's data pooled.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import logging
 import time
 from pathlib import Path
@@ -48,6 +50,7 @@ from tamp_ll.learning.demonstrations import DemonstrationCache
 from tamp_ll.learning.updates import update_bank
 from tamp_ll.models.bank import CheckpointError, ModelBank, ModelSpec
 from tamp_ll.samplers.base import LearnedSampler, required_models
+from tamp_ll.samplers.weighting import ReferenceData
 
 log = logging.getLogger(__name__)
 TRAIN_STREAM, EVAL_STREAM = 1, 2
@@ -59,10 +62,8 @@ UNIFORM_SAMPLER = {"_target_": "tamp_ll.samplers.uniform.UniformSampler"}
 def sampler_node(entry: str) -> DictConfig:
     """The config of an `eval_samplers` entry: `<sampler>` or `<sampler>@<weighting>`."""
     name, _, weighting = entry.partition("@")
-    node = load_option("sampler", name)
-    if weighting:
-        node.weighting = load_option("sampler/weighting", weighting).weighting
-    return node
+    extra = [f"sampler/weighting={weighting}"] if weighting else []
+    return load_option("sampler", name, extra)
 
 
 def members_of(cfg: DictConfig, domain: Domain) -> list[tuple[str, dict[str, Any]]]:
@@ -167,7 +168,8 @@ def collect(
         "max_other_records": off.max_other_records,
         "seed": seed,
     }
-    folder = Path(str(cfg.aux_norm.cache_dir)) / "demonstrations" / f"{meta['domain']}-seed{seed}"
+    digest = hashlib.sha256(json.dumps(meta, sort_keys=True).encode()).hexdigest()[:10]
+    folder = Path(str(cfg.aux_norm.cache_dir)) / "demonstrations" / f"{meta['domain']}-{digest}"
     num_train, max_attempts = int(off.num_train_problems), int(off.max_train_attempts)
     if off.cache_demonstrations:
         data, stats = DemonstrationCache(folder, meta).collect(plan, num_train, max_attempts)
@@ -329,6 +331,12 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
     entries = eval_entries(cfg)
     nodes = {entry: container(sampler_node(entry)) for entry in entries}
     samplers = {entry: build_sampler(nodes[entry], domain) for entry in entries}
+    # Weightings fitted on another run (proportional, classifier) get that run evaluated first.
+    references = reference_entries(entries, samplers)
+    for entry in references.values():
+        if entry not in samplers:
+            nodes[entry] = container(sampler_node(entry))
+            samplers[entry] = build_sampler(nodes[entry], domain)
     logger = build_logger(cfg, ctx.run_dir)
     start = time.perf_counter()
     summary: dict[str, Any] = {
@@ -350,11 +358,21 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
         else:
             banks = train_banks(cfg, members, samplers, seed, ctx.run_dir, summary)
         phase = "evaluating"
-        for step, entry in enumerate(entries):
-            summary["samplers"][entry] = evaluate(
-                cfg, ctx, entry, nodes[entry], samplers[entry], members, banks
-            )
-            logger.log({"sampler_index": step, **summary["samplers"][entry]}, step=step)
+        recorded: dict[str, ReferenceData] = {}
+        for step, entry in enumerate(evaluation_order(entries, references)):
+            sampler, weighting_state = samplers[entry], None
+            reference = references.get(entry)
+            if reference is not None:
+                sampler.weighting.fit_reference(recorded[reference])
+                weighting_state = sampler.weighting.state()
+            result, data = evaluate(
+                cfg, ctx, entry, nodes[entry], sampler, members, banks,
+                record_sources=entry in references.values(), weighting_state=weighting_state,
+            )  # fmt: skip
+            summary["samplers"][entry] = result
+            if data is not None:
+                recorded[entry] = data
+            logger.log({"sampler_index": step, **result}, step=step)
     except KeyboardInterrupt as exc:
         status = "interrupted"
         summary.update(interrupted=True, wall_time_s=time.perf_counter() - start)
@@ -381,6 +399,24 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
     return summary
 
 
+def reference_entries(entries: list[str], samplers: dict[str, Any]) -> dict[str, str]:
+    """entry -> the entry whose run its weighting is fitted on (proportional, classifier)."""
+    out = {}
+    for entry in entries:
+        weighting = getattr(samplers[entry], "weighting", None)
+        if weighting is not None and weighting.needs_reference:
+            out[entry] = weighting.reference or f"{entry.partition('@')[0]}@uniform"
+            if out[entry] == entry:
+                raise ConfigError(f"{entry}: a weighting cannot be fitted on its own run")
+    return out
+
+
+def evaluation_order(entries: list[str], references: dict[str, str]) -> list[str]:
+    """The entries with every reference run first (added when not listed)."""
+    first = [r for r in dict.fromkeys(references.values())]
+    return first + [e for e in entries if e not in first]
+
+
 def evaluate(
     cfg: DictConfig,
     ctx: RunContext,
@@ -389,11 +425,14 @@ def evaluate(
     sampler: Any,
     members: list[tuple[str, dict[str, Any]]],
     banks: dict[str, ModelBank],
-) -> dict[str, Any]:
+    record_sources: bool = False,
+    weighting_state: dict[str, Any] | None = None,
+) -> tuple[dict[str, Any], ReferenceData | None]:
     """Plan every domain's evaluation problems with one sampler; metrics_<entry>.jsonl."""
     learned = isinstance(sampler, LearnedSampler)
     per_domain: dict[str, Any] = {}
     everything: list[dict[str, Any]] = []
+    data = ReferenceData() if record_sources else None
     with MetricsWriter(
         ctx.run_dir / f"metrics_{entry}.jsonl", {**ctx.identity, "sampler": entry}
     ) as writer:
@@ -406,6 +445,8 @@ def evaluate(
                 sampler=node,
                 planner=container(cfg.planner),
                 bank_state=bank.state() if bank is not None else None,
+                record_sources=record_sources,
+                weighting_state=weighting_state,
                 torch_threads=cfg.torch_threads,
             )
             records: list[dict[str, Any]] = []
@@ -413,6 +454,8 @@ def evaluate(
             def keep(outcome: Any, records: list = records) -> None:
                 records.append(outcome.record)
                 writer.write(outcome.record)
+                for controller, source, x, valid, in_plan in outcome.sources:
+                    data.add(controller, source, x, valid, in_plan)
 
             plan_indices(
                 recipe,
@@ -426,7 +469,7 @@ def evaluate(
             everything += records
     result = summarize(everything, sum(r["timings"]["total_s"] for r in everything))
     result["domains"] = per_domain
-    return result
+    return result, data
 
 
 def results_table(per_sampler: dict[str, dict[str, Any]], per_domain: bool = False) -> str:

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from tamp_ll.core.interfaces import Domain, Sampler
+from tamp_ll.core.keys import generic_key
 from tamp_ll.core.seeding import problem_rngs
 from tamp_ll.learning.records import TransitionRecord, records_from_result
 from tamp_ll.planning.sesame import PlannerConfig, PlanResult, SeSamEPlanner
@@ -36,6 +37,8 @@ class PlanRecipe:
     record_transitions: bool = False  # return transition records (features, aux) too
     include_failures: bool = True
     max_other_records: int | None = None
+    record_sources: bool = False  # return which component drew each call (reference runs)
+    weighting_state: dict[str, Any] | None = None  # a fitted mixture weighting's state
     torch_threads: int | None = 1
     token: str = field(default="", compare=False)
 
@@ -53,6 +56,8 @@ class ProblemOutcome:
     domain: str
     record: dict[str, Any]
     transitions: list[TransitionRecord]
+    # (controller key, source, features, valid, in the solved plan) per sampler call
+    sources: list[tuple[str, str, np.ndarray, bool, bool]] = field(default_factory=list)
 
 
 @dataclass
@@ -79,6 +84,8 @@ def build(recipe: PlanRecipe) -> Built:
     bank = ModelBank.from_state(recipe.bank_state) if recipe.bank_state is not None else None
     kwargs = {"bank": bank} if bank is not None else {}
     sampler = build_sampler(recipe.sampler, domain, **kwargs)
+    if recipe.weighting_state is not None:
+        sampler.weighting.load_state(recipe.weighting_state)
     built = Built(domain, sampler, SeSamEPlanner(domain, PlannerConfig(**recipe.planner)))
     if recipe.token:
         _BUILT.clear()  # one recipe at a time per process: old banks are dropped
@@ -113,6 +120,14 @@ def plan_one(
             problem=index,
         )
     outcome = ProblemOutcome(index, name, problem_record(index, name, result), transitions)
+    if recipe.record_sources:
+        in_plan = set(result.plan_attempts) if result.solved else set()
+        for i, attempt in enumerate(result.attempts):
+            op = attempt.ground_op
+            x = domain.features(attempt.state, op.objects) if attempt.valid else np.empty(0)
+            outcome.sources.append(
+                (generic_key(domain, op), attempt.source, x, attempt.valid, i in in_plan)
+            )
     return outcome, result, task
 
 

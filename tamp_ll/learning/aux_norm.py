@@ -24,7 +24,8 @@ from tamp_ll.samplers.base import make_base_sampler
 
 log = logging.getLogger(__name__)
 MIN_NORM = 1e-6  # a constant signal would otherwise divide by zero
-ESTIMATOR_VERSION = 3  # part of the cache key: bump when the estimate changes
+ESTIMATOR_VERSION = 4  # part of the cache key: bump when the estimate changes
+ABLATION_SEPARATOR = "#"  # `Pick#distance`: the norm of an ablation's single aux label
 
 
 @dataclass(frozen=True)
@@ -70,7 +71,10 @@ def estimate_aux_norm(
         PlannerConfig(max_samples_total=settings.max_samples_total, max_samples_per_step=per_step),
     )
     sampler = make_base_sampler(domain)
+    distance_of = getattr(domain, "aux_distance", None)
     signals: dict[str, list[np.ndarray]] = {}
+    distances: dict[str, list[float]] = {}
+    features: dict[str, list[np.ndarray]] = {}
     for index in range(settings.num_problems):
         task = domain.sample_task(np.random.default_rng([seed, 7, index]))
         result = planner.solve(task, sampler, np.random.default_rng([seed, 8, index]))
@@ -88,13 +92,32 @@ def estimate_aux_norm(
                 for _ in range(settings.params_per_state):
                     params = rng.uniform(controller.low_array, controller.high_array)
                     z = domain.aux_signals(state, op, params)
-                    signals.setdefault(generic_key(domain, op), []).append(z)
+                    key = generic_key(domain, op)
+                    signals.setdefault(key, []).append(z)
+                    features.setdefault(key, []).append(domain.features(state, op.objects))
+                    if distance_of is not None:
+                        distances.setdefault(key, []).append(distance_of(state, op, params))
     norms = {}
     for name, rows in sorted(signals.items()):
         z = np.stack(rows)
         i = rng.integers(0, len(z), settings.num_pairs)
         j = rng.integers(0, len(z), settings.num_pairs)
         norms[name] = np.maximum(np.sqrt(np.mean((z[i] - z[j]) ** 2, axis=0)), MIN_NORM)
+    # The ablations' single labels: mean |d_i - d_j| and mean ||x_i - x_j|| over random pairs
+    # (their own generator, so the geometric norms above stay as they were).
+    pairs = np.random.default_rng([seed, 9])
+    for name, rows in sorted(features.items()):
+        x = np.stack(rows)
+        i, j = pairs.integers(0, len(x), (2, settings.num_pairs))
+        spread = np.mean(np.linalg.norm(x[i] - x[j], axis=1))
+        norms[f"{name}{ABLATION_SEPARATOR}reconstruction"] = np.array([max(spread, MIN_NORM)])
+        if name in distances:
+            d = np.asarray(distances[name])
+            d = d[np.isfinite(d)]
+            if len(d):
+                i, j = pairs.integers(0, len(d), (2, settings.num_pairs))
+                spread = np.mean(np.abs(d[i] - d[j]))
+                norms[f"{name}{ABLATION_SEPARATOR}distance"] = np.array([max(spread, MIN_NORM)])
     return norms
 
 

@@ -11,10 +11,10 @@ import numpy as np
 from tamp_ll.core.io import atomic_path
 from tamp_ll.learning.records import TransitionRecord
 
-FIELDS = ("x", "phi", "z", "valid", "success", "partial", "domain", "problem")
+FIELDS = ("x", "phi", "z", "valid", "success", "partial", "domain", "problem", "distance")
 # Boolean filters of `select`: stored flags, plus derived ones.
 FILTERS = ("all", "valid", "success", "partial", "positive", "failed")
-INDEX_VERSION = 2
+INDEX_VERSION = 3
 
 
 class DatasetError(ValueError):
@@ -50,6 +50,7 @@ class TransitionDataset:
                 "partial": np.array([r.partial for r in group], dtype=bool),
                 "domain": np.array([r.domain for r in group], dtype=str),
                 "problem": np.array([r.problem for r in group], dtype=np.int64),
+                "distance": np.array([r.distance for r in group], dtype=float),
             }
             self._merge(key, new)
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,6 +28,7 @@ class TransitionRecord:
     partial: bool = False  # a step of the longest partial plan of an unsolved problem
     feature_names: tuple[str, ...] = ()  # the controller's feature schema (shared tuple)
     problem: int = -1  # index of the problem in its stream
+    distance: float = math.nan  # the domain's single geometric label, where it has one
 
 
 def records_from_result(
@@ -56,6 +58,7 @@ def records_from_result(
         others = sorted(chooser.choice(others, size=max_other_records, replace=False).tolist())
     keep = sorted(positives | set(others))
     name = task.domain or domain.name
+    distance_of = getattr(domain, "aux_distance", None)
     schemas: dict[str, tuple[str, ...]] = {}
     records = []
     for index in keep:
@@ -78,6 +81,11 @@ def records_from_result(
                 partial=index in in_partial,
                 feature_names=names,
                 problem=problem,
+                distance=(
+                    math.nan
+                    if distance_of is None
+                    else distance_of(attempt.state, op, attempt.params)
+                ),
             )
         )
     return records

@@ -67,7 +67,10 @@ def aux_target(spec: ModelSpec, arrays: Arrays) -> np.ndarray:
     if spec.aux == "reconstruction":
         return arrays["x"]
     if spec.aux == "distance":
-        return arrays["z"][:, :1] if "distance" not in arrays else arrays["distance"][:, None]
+        distance = arrays["distance"][:, None]
+        if np.isnan(distance).any():
+            raise ValueError("the distance aux target needs a domain with aux_distance")
+        return distance
     raise ValueError(f"unknown aux target {spec.aux}")
 
 

@@ -10,7 +10,8 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -18,6 +19,28 @@ from tamp_ll.core.interfaces import Domain
 from tamp_ll.core.structs import GroundOperator, State
 
 MIXTURE_EPS = 1e-6  # weights are 1 / (err + eps)
+
+
+@dataclass
+class ReferenceData:
+    """What a reference run's mixture did, per controller key.
+
+    `executed`: how many steps of the solved plans each component produced; `valid_x` /
+    `valid_source`: the features and the component of every valid sample.
+    """
+
+    executed: dict[str, dict[str, int]] = field(default_factory=dict)
+    valid_x: dict[str, list[np.ndarray]] = field(default_factory=dict)
+    valid_source: dict[str, list[str]] = field(default_factory=dict)
+
+    def add(self, controller: str, source: str, x: np.ndarray, valid: bool, in_plan: bool) -> None:
+        """One sampler call of the reference run."""
+        if in_plan:
+            counts = self.executed.setdefault(controller, {})
+            counts[source] = counts.get(source, 0) + 1
+        if valid:
+            self.valid_x.setdefault(controller, []).append(np.asarray(x, dtype=float))
+            self.valid_source.setdefault(controller, []).append(source)
 
 
 @dataclass(frozen=True)
@@ -62,6 +85,19 @@ class Weighting(ABC):
     """Per-call component weights of the mixture."""
 
     aux = "geometric"  # the aux target its models are trained to predict
+    norm_suffix = ""  # which aux normalization it reads: `<controller key><suffix>`
+    needs_reference = False  # fitted on an earlier run on the same problems (offline study)
+    reference: str | None = None  # that run's eval_samplers entry (None: `<sampler>@uniform`)
+
+    def fit_reference(self, data: ReferenceData) -> None:  # noqa: B027 - optional hook
+        """Fit on what an earlier run with another weighting did (proportional, classifier)."""
+
+    def state(self) -> dict[str, Any]:
+        """What `fit_reference` learned, picklable (sent to planning workers)."""
+        return {}
+
+    def load_state(self, state: dict[str, Any]) -> None:  # noqa: B027 - optional hook
+        """Restore `state()`."""
 
     @abstractmethod
     def weights(self, call: MixtureCall) -> dict[str, float]:
@@ -93,3 +129,150 @@ class UniformWeighting(Weighting):
         """Equal weights."""
         names = [call.base_source, *call.candidates]
         return dict.fromkeys(names, 1.0 / len(names))
+
+
+class DistanceWeighting(Weighting):
+    """Ablation: the aux head learns one label, the distance of the intended point to the
+    object (docs/architecture.md); error |f - d| / n with n the mean |d_i - d_j|."""
+
+    aux = "distance"
+    norm_suffix = "#distance"
+
+    def weights(self, call: MixtureCall) -> dict[str, float]:
+        """1 / (err + eps); the base component's error is 1 (sqrt of one dimension)."""
+        if call.aux_norm is None:
+            raise ValueError("distance weighting needs the distance normalization")
+        distance_of = getattr(call.domain, "aux_distance", None)
+        if distance_of is None:
+            raise ValueError(f"domain {call.domain.name} has no aux_distance label")
+        errors = {call.base_source: uniform_error(1)}
+        for name, candidate in call.candidates.items():
+            observed = np.array([distance_of(call.state, call.ground_op, candidate.params)])
+            errors[name] = aux_error(candidate.predicted_aux, observed, call.aux_norm)
+        return inverse_error_weights(errors)
+
+
+class ReconstructionWeighting(Weighting):
+    """Ablation: the aux head reconstructs x from (x, phi); error ||x - x_hat|| / n with n
+    the mean ||x_i - x_j|| (a random guess scores about 1, like the base component)."""
+
+    aux = "reconstruction"
+    norm_suffix = "#reconstruction"
+
+    def weights(self, call: MixtureCall) -> dict[str, float]:
+        """1 / (err + eps) with the base component's error at 1."""
+        if call.aux_norm is None:
+            raise ValueError("reconstruction weighting needs the feature normalization")
+        errors = {call.base_source: 1.0}
+        for name, candidate in call.candidates.items():
+            gap = float(np.linalg.norm(np.asarray(candidate.predicted_aux) - call.x))
+            errors[name] = gap / float(call.aux_norm[0])
+        return inverse_error_weights(errors)
+
+
+class ProportionalWeighting(Weighting):
+    """Ablation: fixed component frequencies per controller, those of the executed plan steps
+    of a reference run (the `uniform` weighting on the same problems)."""
+
+    needs_reference = True
+
+    def __init__(self, reference: str | None = None) -> None:
+        self.reference = reference  # None: the same sampler with the uniform weighting
+        self.frequencies: dict[str, dict[str, float]] = {}
+
+    def fit_reference(self, data: ReferenceData) -> None:
+        """Frequencies of each component among the reference's executed steps."""
+        self.frequencies = {
+            key: {source: n / sum(counts.values()) for source, n in counts.items()}
+            for key, counts in data.executed.items()
+        }
+
+    def state(self) -> dict[str, Any]:
+        """The frequencies."""
+        return {"frequencies": self.frequencies}
+
+    def load_state(self, state: dict[str, Any]) -> None:
+        """Restore the frequencies."""
+        self.frequencies = dict(state["frequencies"])
+
+    def weights(self, call: MixtureCall) -> dict[str, float]:
+        """The reference's frequencies over the components available at this call."""
+        from tamp_ll.core.keys import generic_key
+
+        frequencies = self.frequencies.get(generic_key(call.domain, call.ground_op))
+        if frequencies is None:
+            raise ValueError(
+                f"proportional weighting was not fitted on {self.reference} for "
+                f"{generic_key(call.domain, call.ground_op)}"
+            )
+        names = [call.base_source, *call.candidates]
+        raw = {n: frequencies.get(n, 0.0) for n in names}
+        total = sum(raw.values())
+        if total <= 0:
+            return dict.fromkeys(names, 1.0 / len(names))
+        return {n: v / total for n, v in raw.items()}
+
+
+class ClassifierWeighting(Weighting):
+    """Ablation: an MLP (256-256, dropout 0.5) per controller predicts, from x, which component
+    produced the reference run's valid samples; its probabilities are the weights."""
+
+    needs_reference = True
+
+    def __init__(
+        self,
+        reference: str | None = None,
+        hidden_dim: int = 256,
+        dropout: float = 0.5,
+        epochs: int = 100,
+        batch_size: int = 32,
+        learning_rate: float = 1e-3,
+        seed: int = 0,
+    ) -> None:
+        self.reference = reference
+        self.settings = {
+            "hidden_dim": hidden_dim,
+            "dropout": dropout,
+            "epochs": epochs,
+            "batch_size": batch_size,
+            "learning_rate": learning_rate,
+            "seed": seed,
+        }
+        self.models: dict[str, Any] = {}
+
+    def fit_reference(self, data: ReferenceData) -> None:
+        """One classifier per controller key on (x, component) of the valid samples."""
+        from tamp_ll.models.component_classifier import fit_component_classifier
+
+        self.models = {
+            key: fit_component_classifier(
+                np.stack(data.valid_x[key]), data.valid_source[key], **self.settings
+            )
+            for key in sorted(data.valid_x)
+        }
+
+    def state(self) -> dict[str, Any]:
+        """The classifiers' weights and scalers."""
+        return {"models": {k: m.state() for k, m in self.models.items()}}
+
+    def load_state(self, state: dict[str, Any]) -> None:
+        """Rebuild the classifiers."""
+        from tamp_ll.models.component_classifier import ComponentClassifier
+
+        self.models = {k: ComponentClassifier.from_state(v) for k, v in state["models"].items()}
+
+    def weights(self, call: MixtureCall) -> dict[str, float]:
+        """The classifier's probabilities over the components available at this call."""
+        from tamp_ll.core.keys import generic_key
+
+        key = generic_key(call.domain, call.ground_op)
+        model = self.models.get(key)
+        if model is None:
+            raise ValueError(f"classifier weighting was not fitted on {self.reference} for {key}")
+        probabilities = model.probabilities(call.x)
+        names = [call.base_source, *call.candidates]
+        raw = {n: probabilities.get(n, 0.0) for n in names}
+        total = sum(raw.values())
+        if total <= 0:
+            return dict.fromkeys(names, 1.0 / len(names))
+        return {n: v / total for n, v in raw.items()}

@@ -25,7 +25,7 @@ SETTINGS = AuxNormSettings(
 def test_rms_pair_difference_of_uniform_params():
     # The toy aux signal is the param itself, uniform on [0, 1]: E[(u - u')^2] = 1/6.
     norms = estimate_aux_norm(ToyDomain(2), seed=0, settings=SETTINGS)
-    assert list(norms) == ["Fill"]
+    assert sorted(norms) == ["Fill", "Fill#reconstruction"]  # the toy domain has no distance
     assert norms["Fill"].shape == (1,)
     assert abs(norms["Fill"][0] - math.sqrt(1 / 6)) < 0.01
 

@@ -540,6 +540,35 @@ class PlanarDomain(Domain):
             return np.concatenate([center, geo.to_frame(center, cvec[:2], float(cvec[YAW]))])
         raise ValueError(f"unknown controller {name}")
 
+    def aux_distance(
+        self, state: State, ground_op: GroundOperator, params: np.ndarray
+    ) -> float:
+        """One geometric label: how far the intended point is from its reference.
+
+        NavigateTo: the target base position to the nearest point of the object (a cup's
+        handle edge, a tray's nearer pocket); Pick: the gripper tip to the object's nearest
+        boundary point; Place: the placed centre to the container's (its nearer pocket). The
+        "distance" ablation of the mixture weighting learns this single label.
+        """
+        params = ground_op.controller.clip(params)
+        name = ground_op.controller.name
+        if name == NAVIGATE.name:
+            return float(self.aux_signals(state, ground_op, params)[0])
+        if name == PICK.name:
+            obj = ground_op.objects[0]
+            robot = state[ROBOT]
+            point = geo.gripper_tip(
+                float(robot[0]), float(robot[1]), float(robot[2]), float(params[0])
+            )
+        elif name == PLACE.name:
+            obj = ground_op.objects[1]
+            point = self.place_pose(state, ground_op.objects[0], float(params[0]))[:2]
+        else:
+            return math.nan
+        vec = state[obj]
+        local = geo.to_frame(point, vec[:2], float(vec[YAW]))
+        return float(np.linalg.norm(local - self.nav_reference(state, obj, local)))
+
     # ----- problem generation helpers -------------------------------------------------
     def sample_task(self, rng: np.random.Generator) -> Task:
         """Retry the domain's generator until it produces a valid layout (bounded)."""

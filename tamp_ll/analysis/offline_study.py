@@ -1,0 +1,187 @@
+"""The offline K-problem study: `python -m tamp_ll.analysis.offline_study <multirun dir>`.
+
+Reads every `experiment=offline` job under the directory (a Hydra multirun over
+`offline.num_train_problems` and `seed`, usually with `domain=suite_2d`) and writes
+`table.md` (rows = samplers, columns = K: samples per attempted problem with a failure
+charged B, ± s.e. / solved % ± s.e., the paper's Tables B.1-B.2 beside ours; then mean samples
+per solved problem) and `samples_vs_K.png`. The standard error follows the authors' analysis:
+average over the domains within a trial, then the spread across trials.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from collections import defaultdict
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+# Tables B.1 and B.2 of the paper: (samples per attempted problem, solved %) by K.
+PAPER = {
+    "specialized": {50: (3970, 77.0), 500: (2072, 93.4), 5000: (1541, 95.3), 50000: (1161, 96.4)},
+    "generic": {50: (2538, 89.8), 500: (1830, 94.3), 5000: (1454, 95.4), 50000: (1130, 96.3)},
+    "mixture": {50: (1904, 94.3), 500: (1470, 96.3), 5000: (1303, 95.6), 50000: (1097, 96.4)},
+    "cd_generic": {50: (2325, 90.6), 500: (1720, 94.5), 5000: (1376, 95.8), 50000: (1334, 95.6)},
+    "cd_mixture": {50: (1676, 94.9), 500: (1426, 95.6), 5000: (1297, 95.7), 50000: (1135, 96.2)},
+    "nsrt": {50: (8473, 23.2), 500: (2674, 89.0), 5000: (2024, 93.7), 50000: (1927, 94.3)},
+}
+PAPER_UNIFORM = (3064, 92.8)  # any K
+ORDER = ("uniform", "nsrt", "specialized", "generic", "mixture", "cd_generic", "cd_mixture")
+COLORS = {
+    "uniform": "tab:gray",
+    "nsrt": "tab:brown",
+    "specialized": "tab:blue",
+    "generic": "tab:orange",
+    "mixture": "tab:green",
+    "cd_generic": "tab:red",
+    "cd_mixture": "tab:purple",
+}
+
+
+@dataclass(frozen=True)
+class Cell:
+    """One sampler at one K over the trials: mean ± s.e. of the domain-averaged numbers."""
+
+    trials: int
+    samples: float
+    samples_se: float
+    solved: float  # percent
+    solved_se: float
+    per_solved: float | None  # mean samples per solved problem (domain-averaged)
+    per_solved_se: float | None
+
+
+def _mean_se(values: Sequence[float]) -> tuple[float, float]:
+    values = np.asarray(values, dtype=float)
+    se = float(values.std(ddof=1) / math.sqrt(len(values))) if len(values) > 1 else 0.0
+    return float(values.mean()), se
+
+
+def read_study(root: Path) -> dict[str, dict[int, Cell]]:
+    """sampler -> K -> Cell, from every offline job's summary.json under `root`."""
+    trials: dict[tuple[str, int], dict[int, tuple[float, float, float | None]]] = defaultdict(dict)
+    for path in sorted(root.rglob("summary.json")):
+        summary = json.loads(path.read_text())
+        if summary.get("experiment") != "offline" or summary.get("interrupted"):
+            continue
+        k, seed = int(summary["num_train_problems"]), int(summary["seed"])
+        for sampler, result in summary["samplers"].items():
+            domains = result.get("domains") or {summary["domain"]: result}
+            samples = [d["mean_samples_per_attempted"] for d in domains.values()]
+            solved = [100.0 * d["solve_rate"] for d in domains.values()]
+            per_solved = [d["mean_samples_per_solved"] for d in domains.values()]
+            mean_per_solved = (
+                float(np.mean(per_solved)) if all(v is not None for v in per_solved) else None
+            )
+            trials[(sampler, k)][seed] = (float(np.mean(samples)), float(np.mean(solved)),
+                                          mean_per_solved)  # fmt: skip
+    table: dict[str, dict[int, Cell]] = defaultdict(dict)
+    for (sampler, k), by_seed in trials.items():
+        rows = list(by_seed.values())
+        samples, samples_se = _mean_se([r[0] for r in rows])
+        solved, solved_se = _mean_se([r[1] for r in rows])
+        per = [r[2] for r in rows if r[2] is not None]
+        per_solved, per_solved_se = _mean_se(per) if len(per) == len(rows) else (None, None)
+        table[sampler][k] = Cell(len(rows), samples, samples_se, solved, solved_se, per_solved,
+                                 per_solved_se)  # fmt: skip
+    rank = {name: i for i, name in enumerate(ORDER)}
+    return dict(sorted(table.items(), key=lambda item: (rank.get(item[0], len(rank)), item[0])))
+
+
+def _paper(sampler: str, k: int) -> str:
+    if sampler == "uniform":
+        return f"{PAPER_UNIFORM[0]:,} / {PAPER_UNIFORM[1]:.1f}"
+    value = PAPER.get(sampler, {}).get(k)
+    return "-" if value is None else f"{value[0]:,} / {value[1]:.1f}"
+
+
+def markdown(table: dict[str, dict[int, Cell]]) -> str:
+    """Both tables: the paper's layout with its values beside ours, then per-solved samples."""
+    ks = sorted({k for cells in table.values() for k in cells})
+    trials = sorted({c.trials for cells in table.values() for c in cells.values()})
+    head = " | ".join(f"K={k:,} (ours) | K={k:,} (paper)" for k in ks)
+    lines = [
+        "Samples per attempted problem (a failure counts B) ± s.e. / solved % ± s.e.; "
+        f"trials per cell: {', '.join(map(str, trials))}.",
+        "",
+        f"| sampler | {head} |",
+        "|---|" + "---|" * (2 * len(ks)),
+    ]
+    for sampler, cells in table.items():
+        parts = []
+        for k in ks:
+            c = cells.get(k)
+            ours = (
+                "-"
+                if c is None
+                else (
+                    f"{c.samples:,.0f} ± {c.samples_se:,.0f} / {c.solved:.1f} ± {c.solved_se:.1f}"
+                )
+            )
+            parts += [ours, _paper(sampler, k)]
+        lines.append(f"| {sampler} | {' | '.join(parts)} |")
+    lines += ["", "Mean samples per solved problem ± s.e. (secondary):", ""]
+    lines += [f"| sampler | {' | '.join(f'K={k:,}' for k in ks)} |", "|---|" + "---|" * len(ks)]
+    for sampler, cells in table.items():
+        parts = []
+        for k in ks:
+            c = cells.get(k)
+            parts.append(
+                "-"
+                if c is None or c.per_solved is None
+                else f"{c.per_solved:,.0f} ± {c.per_solved_se:,.0f}"
+            )
+        lines.append(f"| {sampler} | {' | '.join(parts)} |")
+    return "\n".join(lines)
+
+
+def plot(table: dict[str, dict[int, Cell]], path: Path) -> None:
+    """Samples per attempted problem against K (log x), one line per sampler, s.e. bands."""
+    fig, ax = plt.subplots(figsize=(6.0, 4.0), dpi=150)
+    for sampler, cells in table.items():
+        ks = sorted(cells)
+        y = np.array([cells[k].samples for k in ks])
+        se = np.array([cells[k].samples_se for k in ks])
+        color = COLORS.get(sampler.partition("@")[0]) if "@" not in sampler else None
+        style = "--" if "@" in sampler else "-"
+        ax.plot(ks, y, style, marker="o", ms=3, label=sampler, color=color)
+        ax.fill_between(ks, y - se, y + se, alpha=0.2, color=color, lw=0)
+    ax.set_xscale("log")
+    ax.set_xlabel("K (training problems per domain)")
+    ax.set_ylabel("samples per attempted problem")
+    ax.spines[["top", "right"]].set_visible(False)
+    ax.legend(fontsize=7, frameon=False)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
+    """Write table.md and samples_vs_K.png into the multirun directory (or --out)."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("multirun_dir", type=Path)
+    parser.add_argument("--out", type=Path, default=None)
+    args = parser.parse_args(argv)
+    table = read_study(args.multirun_dir)
+    if not table:
+        parser.exit(2, f"error: no finished offline run under {args.multirun_dir}\n")
+    out = args.out or args.multirun_dir
+    text = markdown(table)
+    (out / "table.md").write_text(text + "\n")
+    plot(table, out / "samples_vs_K.png")
+    print(text)
+    return table
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,54 @@
+"""The offline-study aggregator on hand-made run outputs: exact means and standard errors."""
+
+import json
+import math
+
+import pytest
+
+from tamp_ll.analysis import offline_study
+
+
+def write(folder, k, seed, samplers):
+    folder.mkdir(parents=True)
+    summary = {
+        "experiment": "offline",
+        "domain": "suite_2d",
+        "num_train_problems": k,
+        "seed": seed,
+        "samplers": {
+            name: {
+                "domains": {
+                    domain: {
+                        "mean_samples_per_attempted": s,
+                        "solve_rate": r,
+                        "mean_samples_per_solved": p,
+                    }
+                    for domain, (s, r, p) in domains.items()
+                }
+            }
+            for name, domains in samplers.items()
+        },
+    }
+    (folder / "summary.json").write_text(json.dumps(summary))
+
+
+def test_domain_average_per_trial_then_spread_across_trials(tmp_path):
+    # Trial 0: books 1000 / 90%, cups 3000 / 70% -> 2000 / 80; trial 1: 4000 / 60 everywhere.
+    write(
+        tmp_path / "0", 50, 0, {"mixture": {"books": (1000, 0.9, 800), "cups": (3000, 0.7, 2000)}}
+    )
+    write(tmp_path / "1", 50, 1, {"mixture": {"books": (4000, 0.6, 900), "cups": (4000, 0.6, 900)}})
+    write(tmp_path / "2", 200, 0, {"uniform": {"books": (500, 1.0, 500), "cups": (700, 1.0, 700)}})
+    table = offline_study.read_study(tmp_path)
+    cell = table["mixture"][50]
+    assert cell.trials == 2
+    assert cell.samples == pytest.approx(3000.0)
+    assert cell.samples_se == pytest.approx(math.sqrt(2 * 1000**2) / math.sqrt(2))  # std 1414
+    assert cell.solved == pytest.approx(70.0) and cell.solved_se == pytest.approx(10.0)
+    assert cell.per_solved == pytest.approx((1400 + 900) / 2)
+    assert table["uniform"][200].samples == 600.0 and table["uniform"][200].samples_se == 0.0
+    assert list(table) == ["uniform", "mixture"]
+    text = offline_study.markdown(table)
+    assert "| mixture | 3,000 ± 1,000 / 70.0 ± 10.0 | 1,904 / 94.3 | - | - |" in text
+    offline_study.main([str(tmp_path)])
+    assert (tmp_path / "table.md").exists() and (tmp_path / "samples_vs_K.png").exists()
