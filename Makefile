@@ -74,6 +74,29 @@ gallery: setup
 gallery-household: setup
 	$(PY) -m tamp_ll.analysis.gallery --household --out docs/household
 
+# The lifelong results of the README: the `small` preset, 3 seeds, seven methods.
+LIFELONG_DIR ?= multirun/lifelong_small
+LIFELONG_SWEEP = $(PY) -m tamp_ll.run -m experiment=lifelong lifelong=small seed=0,1,2 \
+	progress=false hydra/launcher=joblib hydra.launcher.n_jobs=2
+lifelong-small: setup
+	rm -rf $(LIFELONG_DIR)
+	$(LIFELONG_SWEEP) sampler=uniform hydra.sweep.dir=$(LIFELONG_DIR)/uniform
+	$(LIFELONG_SWEEP) sampler=mixture strategy=replay,finetune lifelong.forgetting_eval=true \
+		hydra.sweep.dir=$(LIFELONG_DIR)/mixture_forgetting
+	$(LIFELONG_SWEEP) sampler=mixture strategy=retrain hydra.sweep.dir=$(LIFELONG_DIR)/mixture_retrain
+	$(LIFELONG_SWEEP) sampler=generic,specialized,nsrt strategy=replay \
+		hydra.sweep.dir=$(LIFELONG_DIR)/single_models
+	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
+
+# The offline study, small preset (and the weighting ablations), then their tables.
+STUDY_DIR ?= multirun/study_small
+study-small: setup
+	rm -rf $(STUDY_DIR) $(STUDY_DIR)_ablations
+	$(PY) -m tamp_ll.run -m experiment=offline study=small hydra.sweep.dir=$(STUDY_DIR)
+	$(PY) -m tamp_ll.analysis.offline_study $(STUDY_DIR)
+	$(PY) -m tamp_ll.run -m experiment=offline study=ablations hydra.sweep.dir=$(STUDY_DIR)_ablations
+	$(PY) -m tamp_ll.analysis.offline_study $(STUDY_DIR)_ablations
+
 clean:
 	rm -rf $(VENV) outputs multirun wandb build .pytest_cache .ruff_cache
 	find . -name __pycache__ -type d -prune -exec rm -rf {} +

@@ -1,6 +1,6 @@
 # locking_every_door: navigate to each of 2-3 doors and lock it; boxes crowd the doors.
 # Calibrated (docs/household.md): hand-crafted sampler, B=1000, M=10, 48 problems, seed 0:
-# 52% solved, 195 samples per solved problem.
+# 52% solved, 194 samples per solved problem.
 _target_: tamp_ll.domains.household.locking_every_door.LockingEveryDoor
 settle_steps: 20
 room_width: [3.5, 5.0]

@@ -1,6 +1,6 @@
 # organizing_file_cabinet: open a file cabinet, put 2-3 folders from a desk in it, close it.
 # Calibrated (docs/household.md): hand-crafted sampler, B=1000, M=10, 48 problems, seed 0:
-# 56% solved, 401 samples per solved problem.
+# 56% solved, 389 samples per solved problem.
 _target_: tamp_ll.domains.household.organizing_file_cabinet.OrganizingFileCabinet
 settle_steps: 20
 room_width: [3.5, 4.5]

@@ -32,12 +32,22 @@ ROOM = "room"  # the floor object: floor slab and four walls
 
 TABLE_TOP_THICKNESS = 0.04
 TABLE_LEG_SIDE = 0.05
-BED_CLEARANCE = 0.24  # free height under a bed frame (shoes go there)
+# A bed's mattress and frame are this tall whatever the bed's height, so lower beds leave
+# less room under the frame (shoes go there).
+BED_FRAME_HEIGHT = 0.3
 BED_LEG_SIDE = 0.06
 BOARD_THICKNESS = 0.02  # shelf and cabinet boards, sides and backs
 SHELF_LEVEL_SPACING = 0.34  # a shelf of height h has floor(h / spacing) levels
 CONTAINER_WALL = 0.015  # walls and bottoms of boxes, bins and suitcases
 PANEL_THICKNESS = 0.02  # cabinet doors and lids
+# An opened cabinet door stands beside the cabinet on its hinge side; a cabinet must keep
+# this much room from a side wall, or its door cannot open.
+HINGE_SIDE_GAP = PANEL_THICKNESS + 0.01
+# A fridge door carries a shelf per level on its inside: closed, each reaches this far into
+# the front of its level, this high above the level's floor (and clear of the side boards).
+DOOR_BIN_DEPTH = 0.03
+DOOR_BIN_HEIGHT = 0.08
+DOOR_BIN_CLEARANCE = 0.005
 WALL_THICKNESS = 0.1
 WALL_HEIGHT = 2.2  # collision height; the drawn walls are low so the camera sees in
 WALL_DRAWN_HEIGHT = 0.05
@@ -89,9 +99,10 @@ def parts(kind: str, extents: np.ndarray, levels: int = 0) -> list[Part]:
         leg_h = ez - TABLE_TOP_THICKNESS
         return [top] + _legs(e, TABLE_LEG_SIDE, leg_h)
     if kind == BED:
-        frame_h = ez - BED_CLEARANCE
+        under = bed_clearance(e)
+        frame_h = ez - under
         frame = _part([ex, ey, frame_h], [0, 0, ez / 2 - frame_h / 2])
-        return [frame] + _legs(e, BED_LEG_SIDE, BED_CLEARANCE)
+        return [frame] + _legs(e, BED_LEG_SIDE, under)
     if kind in (SHELF, CABINET):
         t = BOARD_THICKNESS
         result = [
@@ -183,8 +194,16 @@ def clearance(kind: str, extents: np.ndarray) -> float:
     if kind == TABLE:
         return float(extents[2]) - TABLE_TOP_THICKNESS
     if kind == BED:
-        return BED_CLEARANCE
+        return bed_clearance(extents)
     return 0.0
+
+
+def bed_clearance(extents: np.ndarray) -> float:
+    """Free height under a bed's frame."""
+    height = float(extents[2]) - BED_FRAME_HEIGHT
+    if height <= 0:
+        raise ValueError(f"a bed must be taller than its {BED_FRAME_HEIGHT} m frame")
+    return height
 
 
 def panel_pose(
@@ -210,6 +229,23 @@ def panel_pose(
         lift = WINDOW_OPEN_LIFT * ez if is_open else 0.0
         return np.array([t, ey * 0.96, ez * 0.96]), np.array([ex / 2, 0.0, lift]), 0.0, 0.0
     return None
+
+
+def panel_parts(kind: str, extents: np.ndarray, levels: int, door_bins: bool) -> list[Part]:
+    """Collision boxes of a body's moving panel in the panel's frame: the panel, and for a
+    cabinet with `door_bins` a shelf behind the door at each level."""
+    pose = panel_pose(kind, extents, False)
+    if pose is None:
+        return []
+    result = [_part(pose[0], np.zeros(3))]
+    if door_bins and kind == CABINET:
+        ey = float(extents[1])
+        width = ey - 2 * (BOARD_THICKNESS + DOOR_BIN_CLEARANCE)
+        x = -(PANEL_THICKNESS + DOOR_BIN_DEPTH) / 2  # behind the door, inside the cabinet
+        for floor in level_floors(np.asarray(extents), levels):
+            z = floor + DOOR_BIN_CLEARANCE + DOOR_BIN_HEIGHT / 2
+            result.append(_part([DOOR_BIN_DEPTH, width, DOOR_BIN_HEIGHT], [x, 0.0, z]))
+    return result
 
 
 def lock_point(kind: str, extents: np.ndarray, floor_z: float) -> np.ndarray | None:

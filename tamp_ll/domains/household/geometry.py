@@ -145,7 +145,7 @@ def in_region(local_corners: np.ndarray, region: Region, tol: float = INSIDE_TOL
 
 
 def under(local_corners: np.ndarray, footprint_half: np.ndarray, clearance: float) -> bool:
-    """On the floor, centre within the furniture's footprint and top below its underside.
+    """On the floor, wholly within the furniture's footprint and below its underside.
 
     Corners are in the furniture's frame shifted so that the floor is z = 0.
     """
@@ -155,8 +155,7 @@ def under(local_corners: np.ndarray, footprint_half: np.ndarray, clearance: floa
         return False
     if float(local_corners[:, 2].max()) > clearance + UNDER_TOL:
         return False
-    center = local_corners[:, :2].mean(axis=0)
-    return bool(np.all(np.abs(center) <= footprint_half[:2]))
+    return bool(np.all(np.abs(local_corners[:, :2]) <= footprint_half[:2] + UNDER_TOL))
 
 
 def footprint_gap(local_corners: np.ndarray, target_half: np.ndarray) -> float:

@@ -7,6 +7,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from tamp_ll.core.structs import GroundAtom, Object, Task
+from tamp_ll.domains.household import bodies
 from tamp_ll.domains.household.catalog import DESK, FILE_CABINET, FOLDER
 from tamp_ll.domains.household.family import Extents, HouseholdFamily, as_extents
 from tamp_ll.domains.household.scene import as_count, faces_of, flags_for, sample_count
@@ -43,7 +44,9 @@ class OrganizingFileCabinet(HouseholdFamily):
         cabinet = Object("cabinet", FILE_CABINET)
         size = self.extents(rng, self.cabinet_extents)
         flags = flags_for(FILE_CABINET, open=0.0)
-        if not scene.add_against_wall(cabinet, size, flags, zone_depth=float(size[1]) + 0.1):
+        if not scene.add_against_wall(
+            cabinet, size, flags, zone_depth=float(size[1]) + 0.1, side_gap=bodies.HINGE_SIDE_GAP
+        ):
             return None
         desk = Object("desk", DESK)
         if not scene.add_against_wall(desk, self.extents(rng, self.desk_extents), flags_for(DESK)):

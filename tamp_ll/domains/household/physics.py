@@ -14,6 +14,7 @@ from itertools import count
 
 import numpy as np
 import pybullet as p
+import pybullet_data
 
 from tamp_ll.core.structs import Object, State
 from tamp_ll.domains.household import bodies
@@ -30,9 +31,10 @@ from tamp_ll.domains.household.catalog import (
     POS,
     QUAT,
     ROBOT,
+    UrdfModel,
     spec_of,
 )
-from tamp_ll.domains.household.geometry import yaw_quat
+from tamp_ll.domains.household.geometry import quat_matrix, yaw_quat
 
 ROBOT_RADIUS = 0.25
 ROBOT_HEIGHT = 1.0
@@ -111,6 +113,9 @@ class PhysicsWorld:
         self._synced: int | None = None  # token of the state the poses match
         self._moved: set[Object] = set()  # movables teleported by queries since the sync
         self._shapes: dict[tuple, tuple[int, int]] = {}
+        # Bodies loaded from a model: their box centre from the pybullet origin (state frame)
+        # and their rest tilt (others: centred, upright).
+        self._model_frame: dict[int, tuple[np.ndarray, tuple]] = {}
 
     def close(self) -> None:
         """Disconnect the client."""
@@ -137,6 +142,7 @@ class PhysicsWorld:
             physicsClientId=c,
         )
         self.body_of, self.panel_of, self._shapes = {}, {}, {}
+        self._model_frame = {}
         for obj in state.objects:
             if obj != ROBOT:
                 self._build(obj, state[obj])
@@ -201,11 +207,41 @@ class PhysicsWorld:
         p.changeDynamics(body, -1, lateralFriction=FRICTION, physicsClientId=c)
         return body
 
+    def _load_model(self, model: UrdfModel, extents: np.ndarray, movable: bool) -> int:
+        """A pybullet_data model scaled to the state's extents (its box centred by offsets)."""
+        c = self.client
+        scale = model.scale_of(extents)
+        body = p.loadURDF(
+            f"{pybullet_data.getDataPath()}/{model.path}",
+            basePosition=PARKED,
+            globalScaling=scale,
+            useFixedBase=not movable,
+            physicsClientId=c,
+        )
+        tilt = p.getQuaternionFromEuler([*model.rest_tilt, 0.0])
+        self._model_frame[body] = (np.asarray(model.center) * scale, tilt)
+        if movable:
+            # The files' masses and unit inertias differ wildly; every movable is alike here.
+            ex, ey, ez = (float(v) for v in extents)
+            inertia = [
+                MOVABLE_MASS / 12 * (ey * ey + ez * ez),
+                MOVABLE_MASS / 12 * (ex * ex + ez * ez),
+                MOVABLE_MASS / 12 * (ex * ex + ey * ey),
+            ]
+            p.changeDynamics(
+                body, -1, mass=MOVABLE_MASS, localInertiaDiagonal=inertia, physicsClientId=c
+            )
+        p.changeDynamics(body, -1, lateralFriction=FRICTION, physicsClientId=c)
+        return body
+
     def _build(self, obj: Object, vec: np.ndarray) -> None:
         spec = spec_of(obj)
         extents = vec[EXTENTS]
         half = tuple(float(v) / 2 for v in extents)
-        if obj.type.is_subtype_of(MOVABLE):
+        levels = bodies.levels_of(spec.kind, extents, spec.levels)
+        if spec.model is not None:
+            body = self._load_model(spec.model, extents, obj.type.is_subtype_of(MOVABLE))
+        elif obj.type.is_subtype_of(MOVABLE):
             if spec.kind == bodies.CYLINDER:
                 body = self._primitive(
                     p.GEOM_CYLINDER, (half[0], float(extents[2])), spec.color, MOVABLE_MASS
@@ -219,17 +255,13 @@ class PhysicsWorld:
             body = self._compound([slab, *walls], spec.color, [slab, *drawn])
             self.floor_body = body
         else:
-            levels = bodies.levels_of(spec.kind, extents, spec.levels)
             body = self._compound(bodies.parts(spec.kind, extents, levels), spec.color)
-        p.resetBasePositionAndOrientation(
-            body, vec[POS].tolist(), vec[QUAT].tolist(), physicsClientId=self.client
-        )
+        self.set_pose(body, vec[POS], vec[QUAT])
         self.body_of[obj] = body
-        if bodies.panel_pose(spec.kind, extents, False) is not None:
-            size, _, _ = panel_world_pose(vec, spec.kind)
+        panel_parts = bodies.panel_parts(spec.kind, extents, levels, spec.door_bins)
+        if panel_parts:
             color = tuple(0.85 * v for v in spec.color[:3]) + (1.0,)
-            panel = self._compound([bodies.Part(tuple(size / 2), (0.0, 0.0, 0.0))], color)
-            self.panel_of[obj] = panel
+            self.panel_of[obj] = self._compound(panel_parts, color)
 
     # ----- poses ------------------------------------------------------------------------
     def sync(self, state: State) -> None:
@@ -269,10 +301,17 @@ class PhysicsWorld:
         self._moved.add(obj)
 
     def set_pose(self, body: int, position: np.ndarray, quat: np.ndarray) -> None:
-        """Teleport a body (velocities zeroed)."""
+        """Teleport a body so that its box centre is at `position` (velocities zeroed)."""
         c = self.client
+        base = np.asarray(position, dtype=float)
+        orientation = [float(v) for v in quat]
+        frame = self._model_frame.get(body)
+        if frame is not None:
+            offset, tilt = frame
+            base = base - quat_matrix(np.asarray(orientation)) @ offset
+            orientation = list(p.multiplyTransforms((0, 0, 0), orientation, (0, 0, 0), tilt)[1])
         p.resetBasePositionAndOrientation(
-            body, [float(v) for v in position], [float(v) for v in quat], physicsClientId=c
+            body, [float(v) for v in base], orientation, physicsClientId=c
         )
         p.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=c)
 
@@ -281,12 +320,19 @@ class PhysicsWorld:
         self.set_pose(self.robot_body, np.array([x, y, ROBOT_HEIGHT / 2]), yaw_quat(yaw))
 
     def pose(self, body: int) -> tuple[np.ndarray, np.ndarray]:
-        """(position, quaternion) of a body, rounded to STATE_DECIMALS."""
+        """(box centre, quaternion) of a body, rounded to STATE_DECIMALS."""
         pos, quat = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
+        center = np.asarray(pos)
+        frame = self._model_frame.get(body)
+        if frame is not None:
+            offset, tilt = frame
+            untilt = p.invertTransform((0, 0, 0), tilt)[1]
+            quat = p.multiplyTransforms((0, 0, 0), quat, (0, 0, 0), untilt)[1]
+            center = center + quat_matrix(np.asarray(quat)) @ offset
         quat_arr = np.asarray(quat)
         if quat_arr[3] < 0:  # one sign per rotation
             quat_arr = -quat_arr
-        return np.round(np.asarray(pos), STATE_DECIMALS), np.round(quat_arr, STATE_DECIMALS)
+        return np.round(center, STATE_DECIMALS), np.round(quat_arr, STATE_DECIMALS)
 
     # ----- queries ----------------------------------------------------------------------
     def collides(self, body: int, ignore: set[int], tol: float = COLLISION_TOL) -> bool:

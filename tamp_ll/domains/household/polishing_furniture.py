@@ -7,17 +7,39 @@ from collections.abc import Sequence
 import numpy as np
 
 from tamp_ll.core.structs import GroundAtom, Object, Task
-from tamp_ll.domains.household.catalog import COUNTER, DRESSER, RAG, SHELF, SINK, TABLE
+from tamp_ll.domains.household.catalog import (
+    COFFEE_TABLE,
+    COFFEE_TABLE_MODEL,
+    COUNTER,
+    DRESSER,
+    RAG,
+    SHELF,
+    SINK,
+)
 from tamp_ll.domains.household.family import Extents, HouseholdFamily, as_extents
-from tamp_ll.domains.household.scene import as_count, faces_of, flags_for, sample_count
+from tamp_ll.domains.household.scene import (
+    as_count,
+    as_range,
+    faces_of,
+    flags_for,
+    sample_count,
+)
 from tamp_ll.domains.household.world import NEXT_TO, POLISHED
 
-DUSTY_KINDS = (TABLE, SHELF, DRESSER)  # the furniture a scene may need polished
+# The furniture a scene may need polished: the coffee table (pybullet_data's table.urdf,
+# standing free) first, then pieces against the walls.
+DUSTY_KINDS = (COFFEE_TABLE, SHELF, DRESSER)
+COFFEE_TABLE_GAP = 0.5  # floor kept free around the coffee table (the base walks round it)
 
 
 class PolishingFurniture(HouseholdFamily):
-    """Every dusty piece Polished (Clean while holding the rag), then the rag NextTo the
-    sink on the counter: a uniform point on the counter is rarely beside the sink."""
+    """Every dusty piece Polished (Clean while holding the rag pressed flat under the hand),
+    then the rag NextTo the sink on the counter.
+
+    The grasp accepts any hold of the rag within reach of the hand, but wiping needs the
+    hand over the rag's face, pressing it: a hold chosen at the grasp dooms every Clean
+    after it, and only backtracking past the NavigateTo in between undoes it.
+    """
 
     name = "polishing_furniture"
 
@@ -30,6 +52,7 @@ class PolishingFurniture(HouseholdFamily):
         clutter_extents: Extents,
         num_dusty: Sequence[int],
         furniture_extents: Extents,
+        coffee_table_scale: Sequence[float],
         counter_extents: Extents,
         sink_extents: Extents,
         rag_extents: Extents,
@@ -37,12 +60,13 @@ class PolishingFurniture(HouseholdFamily):
         super().__init__(settle_steps, room_width, room_length, num_clutter, clutter_extents)
         self.num_dusty = as_count(num_dusty)
         self.furniture_extents = as_extents(furniture_extents)
+        self.coffee_table_scale = as_range(coffee_table_scale)
         self.counter_extents = as_extents(counter_extents)
         self.sink_extents = as_extents(sink_extents)
         self.rag_extents = as_extents(rag_extents)
 
     def generate(self, rng: np.random.Generator) -> Task | None:
-        """Counter with a sink, dusty furniture against the walls, the rag on the first one."""
+        """Counter with a sink, dusty furniture, the rag on the first piece (the table)."""
         scene = self.new_scene(rng)
         counter = Object("counter", COUNTER)
         if not scene.add_against_wall(
@@ -59,8 +83,13 @@ class PolishingFurniture(HouseholdFamily):
         for i in range(sample_count(rng, self.num_dusty)):
             kind = DUSTY_KINDS[i % len(DUSTY_KINDS)]
             piece = Object(f"{kind.name}{i}", kind)
-            size = self.extents(rng, self.furniture_extents)
-            if not scene.add_against_wall(piece, size, flags_for(kind, dusty=1.0)):
+            flags = flags_for(kind, dusty=1.0)
+            if kind == COFFEE_TABLE:
+                size = COFFEE_TABLE_MODEL.extents_at(self.coffee_table_scale.sample(rng))
+                ok = scene.add_free(piece, size, flags, gap=COFFEE_TABLE_GAP, wall_gap=0.0)
+            else:
+                ok = scene.add_against_wall(piece, self.extents(rng, self.furniture_extents), flags)
+            if not ok:
                 return None
             goal.append(GroundAtom(POLISHED, (piece,)))
             dusty.append(piece)

@@ -1,7 +1,7 @@
 """Pictures of household states and plans: pybullet's TinyRenderer, saved with matplotlib.
 
-`python -m tamp_ll.domains.household.render --out docs/household` draws problem 0 of
-`experiment=solve seed=0` of every family (the gallery of docs/household.md).
+`python -m tamp_ll.analysis.gallery --household --out docs/household` draws problem 0 of
+`experiment=solve seed=0` of every family with them (the gallery of docs/household.md).
 """
 
 from __future__ import annotations
@@ -14,7 +14,15 @@ import numpy as np
 import pybullet as p
 
 from tamp_ll.core.structs import State
-from tamp_ll.domains.household.catalog import BASE_X, BASE_Y, EXTENTS, ROBOT
+from tamp_ll.domains.household.catalog import (
+    BASE_X,
+    BASE_Y,
+    CONTAINER,
+    EXTENTS,
+    MOVABLE,
+    OPEN_IDX,
+    ROBOT,
+)
 
 if TYPE_CHECKING:
     from tamp_ll.core.interfaces import PlanStep
@@ -78,6 +86,21 @@ def camera_image(
     return np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3]
 
 
+def hidden_contents(domain: HouseholdDomain, state: State) -> str:
+    """What closed containers hold (the camera cannot see it), e.g. `in the closed
+    suitcase: clothing0, shoe0`."""
+    parts = []
+    for container in state.objects_of_type(CONTAINER):
+        if state[container][OPEN_IDX] > 0.5:
+            continue
+        inside = [
+            o.name for o in state.objects_of_type(MOVABLE) if domain.inside(state, o, container)
+        ]
+        if inside:
+            parts.append(f"in the closed {container.name}: {', '.join(inside)}")
+    return "; ".join(parts)
+
+
 def render_household(
     domain: HouseholdDomain, state: State, path: Path, plan: Sequence[PlanStep] | None = None
 ) -> None:
@@ -92,6 +115,9 @@ def render_household(
         shown = plan[-1][2]
         marks = [np.array([s[ROBOT][BASE_X], s[ROBOT][BASE_Y]]) for _, _, s in plan]
         title = f"{domain.name}: {len(plan)} steps"
+    hidden = hidden_contents(domain, shown)
+    if hidden:
+        title += "\n" + hidden
     image = camera_image(domain, shown, marks)
     fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=100)
     ax.imshow(image)

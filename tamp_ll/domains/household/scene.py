@@ -105,12 +105,18 @@ class Scene:
 
     # ----- floor placements ---------------------------------------------------------------
     def wall_pose(
-        self, extents: np.ndarray, wall: int, z: float, along: float | None = None
+        self,
+        extents: np.ndarray,
+        wall: int,
+        z: float,
+        along: float | None = None,
+        side_gap: float = 0.0,
     ) -> tuple[np.ndarray, float] | None:
-        """Centre and yaw of a body with its back against `wall`; None if it cannot fit."""
+        """Centre and yaw of a body with its back against `wall`, at least `side_gap` from
+        the walls beside it; None if it cannot fit."""
         ex, ey = float(extents[0]), float(extents[1])
         half_wall = (self.length if wall < 2 else self.width) / 2
-        span = half_wall - ey / 2
+        span = half_wall - ey / 2 - side_gap
         if span < 0:
             return None
         offset = float(self.rng.uniform(-span, span)) if along is None else along
@@ -153,16 +159,18 @@ class Scene:
         z: float | None = None,
         on_floor: bool = True,
         zone_depth: float = 0.0,
+        side_gap: float = 0.0,
     ) -> bool:
         """Put a body against a random wall of `walls`, clear of the occupied floor.
 
-        `zone_depth` keeps a strip that deep in front of it free (door swings, approach).
+        `zone_depth` keeps a strip that deep in front of it free (door swings, approach), and
+        `side_gap` keeps it that far from the walls beside it (an opened door's edge).
         `on_floor=False` (windows) leaves the floor free.
         """
         height = float(extents[2]) / 2 if z is None else z
         for _ in range(PLACEMENT_TRIES):
             wall = int(walls[int(self.rng.integers(len(walls)))])
-            pose = self.wall_pose(extents, wall, height)
+            pose = self.wall_pose(extents, wall, height, side_gap=side_gap)
             if pose is None:
                 return False
             center, yaw = pose

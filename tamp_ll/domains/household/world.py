@@ -82,6 +82,11 @@ NAV_DISTANCE = (0.15, 2.0)  # hand-crafted NavigateTo: distance and angle around
 NAV_TRIES = 50  # hand-crafted NavigateTo: base-collision rejections before giving up
 GRASP_OFFSET_HIGH = (0.2, 0.2, 0.2)  # hand-crafted Grasp: U[-.2,.2]^2 x U[0,.2]
 PLACE_OFFSET_BOUND = (2.0, 2.0, 1.0)  # Place* boxes: release offset from the target centre
+# Clean wipes with the rag pressed flat under the hand: the hand over the rag's face, its
+# underside at most this far above the rag's top (0: touching or pressing it). Grasp takes
+# any hold within GRASP_DISTANCE, so a rag pinched by its edge or held from above passes
+# the grasp and fails every Clean after it (docs/household.md, polishing_furniture).
+WIPE_GAP = 0.0
 
 NAVIGATE = Controller("NavigateTo", ("dx", "dy"), (-2.0, -2.0), (2.0, 2.0))
 GRASP = Controller(
@@ -443,15 +448,19 @@ class HouseholdDomain(Domain):
         return result
 
     def _placement_atoms(self, state: State, obj: Object, statics: list[Object]) -> set:
-        atoms = set()
+        containers = [
+            c for c in statics if c.type.is_subtype_of(CONTAINER) and self.inside(state, obj, c)
+        ]
+        atoms = {GroundAtom(INSIDE, (obj, c)) for c in containers}
         for target in statics:
-            if target.type.is_subtype_of(FURNITURE):
+            # Something inside a container rests in it, not on what the container stands on
+            # (a shoe on a suitcase's thin bottom is not OnTop of the floor), so it is taken
+            # out with GraspFromContainer, which needs the container open.
+            if target.type.is_subtype_of(FURNITURE) and not containers:
                 if self.on_top(state, obj, target):
                     atoms.add(GroundAtom(ON_TOP, (obj, target)))
                 if target.type != FLOOR and self.under(state, obj, target):
                     atoms.add(GroundAtom(UNDER, (obj, target)))
-            if target.type.is_subtype_of(CONTAINER) and self.inside(state, obj, target):
-                atoms.add(GroundAtom(INSIDE, (obj, target)))
             if target.type != FLOOR and self.next_to(state, obj, target):
                 atoms.add(GroundAtom(NEXT_TO, (obj, target)))
         return atoms
@@ -670,6 +679,8 @@ class HouseholdDomain(Domain):
             tool = objs[1]
             if state[tool][HELD_IDX] < 0.5 or vec[DUSTY_IDX] < 0.5:
                 return self._fail("clean: no rag or not dusty")
+            if not self.pressed_flat(state, tool):
+                return self._fail("clean: the rag is not pressed flat under the hand")
             cleaned = vec.copy()
             cleaned[DUSTY_IDX] = 0.0
             return state.with_updates({target: cleaned})
@@ -694,6 +705,15 @@ class HouseholdDomain(Domain):
         if self._panel_collides(state, target, changed):
             return self._fail("open/close: panel collides")
         return result
+
+    @staticmethod
+    def pressed_flat(state: State, tool: Object) -> bool:
+        """The hand is over the held tool's face, touching its top (a wiping hold)."""
+        vec = state[tool]
+        local = geo.to_frame(state[ROBOT][HAND], vec[POS], yaw_of(vec))
+        half = vec[EXTENTS] / 2
+        over = bool(np.all(np.abs(local[:2]) <= half[:2]))
+        return over and float(local[2]) - float(half[2]) - HAND_RADIUS <= WIPE_GAP
 
     def _panel_collides(self, state: State, target: Object, changed: np.ndarray) -> bool:
         world = self.physics

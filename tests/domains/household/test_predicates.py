@@ -5,7 +5,16 @@ import pytest
 
 from tamp_ll.domains.household import bodies
 from tamp_ll.domains.household import geometry as geo
-from tamp_ll.domains.household.catalog import BED, BOOK, SHELF, SHOE, SINK, STORAGE_BOX, TABLE
+from tamp_ll.domains.household.catalog import (
+    BED,
+    BOOK,
+    SHELF,
+    SHOE,
+    SINK,
+    STORAGE_BOX,
+    SUITCASE,
+    TABLE,
+)
 from tamp_ll.domains.household.world import HouseholdDomain
 
 from .helpers import resting, state_of
@@ -57,14 +66,18 @@ def test_inside_needs_every_corner_in_the_interior(domain):
 
 
 def test_under_needs_the_floor_beneath_and_room_above(domain):
-    bed = resting(BED, "bed", (0.0, 0.0), (1.9, 1.2, 0.5))
+    bed_size = np.array([1.9, 1.2, 0.5])
+    bed = resting(BED, "bed", (0.0, 0.0), bed_size)
     shoe = resting(SHOE, "shoe0", (0.5, 0.3), (0.28, 0.11, 0.09))
-    tall = resting(SHOE, "shoe1", (-0.5, -0.3), (0.28, 0.11, bodies.BED_CLEARANCE + 0.05))
+    tall = resting(SHOE, "shoe1", (-0.5, -0.3), (0.28, 0.11, bodies.bed_clearance(bed_size) + 0.05))
     outside = resting(SHOE, "shoe2", (1.3, 0.0), (0.28, 0.11, 0.09))
-    state = state_of(bed, shoe, tall, outside)
+    # Centre under the frame, toe sticking out: not wholly under it.
+    sticking_out = resting(SHOE, "shoe3", (0.9, -0.3), (0.28, 0.11, 0.09))
+    state = state_of(bed, shoe, tall, outside, sticking_out)
     assert domain.under(state, shoe[0], bed[0])
     assert not domain.under(state, tall[0], bed[0])
     assert not domain.under(state, outside[0], bed[0])
+    assert not domain.under(state, sticking_out[0], bed[0])
 
 
 def test_next_to_needs_a_small_gap(domain):
@@ -79,6 +92,17 @@ def test_next_to_needs_a_small_gap(domain):
     assert domain.next_to(state, beside[0], sink[0])
     assert not domain.next_to(state, far[0], sink[0])
     assert not domain.next_to(state, overlapping[0], sink[0])
+
+
+def test_inside_a_container_is_not_on_top_of_its_support(domain):
+    suitcase = resting(SUITCASE, "suitcase", (0.0, 0.0), (0.95, 0.58, 0.24), open=0.0)
+    shoe = resting(SHOE, "shoe0", (0.1, 0.0), (0.28, 0.11, 0.12), base_z=bodies.CONTAINER_WALL)
+    loose = resting(SHOE, "shoe1", (1.0, 1.0), (0.28, 0.11, 0.12))
+    atoms = {str(a) for a in domain.abstract(state_of(suitcase, shoe, loose))}
+    # The bottom is as thin as OnTop's tolerance: without the rule the shoe would also be on
+    # the floor and GraspFromSurface would take it out of a closed suitcase.
+    assert "Inside(shoe0,suitcase)" in atoms and "OnTop(shoe0,floor)" not in atoms
+    assert "OnTop(shoe1,floor)" in atoms
 
 
 def test_abstract_reports_the_relations(domain):

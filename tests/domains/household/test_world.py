@@ -3,10 +3,21 @@
 import pickle
 
 import numpy as np
+import pybullet as p
 import pytest
 
 from tamp_ll.core.structs import State
-from tamp_ll.domains.household.catalog import BOOK, CLUTTER, ROBOT, STORAGE_BOX, TABLE
+from tamp_ll.domains.household.catalog import (
+    BOOK,
+    CLUTTER,
+    MUG,
+    MUG_MODEL,
+    ROBOT,
+    STORAGE_BOX,
+    TABLE,
+    TEDDY_MODEL,
+    TOY,
+)
 from tamp_ll.domains.household.physics import ROBOT_RADIUS
 from tamp_ll.domains.household.world import (
     OPERATORS,
@@ -19,6 +30,8 @@ from .helpers import family, resting, robot_at, state_of
 
 OPS = {op.name: op for op in OPERATORS}
 BOOK_SIZE = (0.24, 0.16, 0.04)
+MESH_PADDING = 0.006  # a sparse ray grid misses a mesh's extreme vertices by a few mm
+SETTLE_DRIFT = 0.002  # a body at rest sinks about 1 mm into its support's contact margin
 
 
 @pytest.fixture(scope="module")
@@ -177,3 +190,80 @@ def test_render_writes_a_picture_of_a_plan(domain, tmp_path):
     image = mpimg.imread(path)
     assert image.shape[0] > 100 and image.std() > 0.05  # not a blank canvas
     assert domain.step(state, step, np.array([0.0, 0.0, 0.03])) is not None  # world rebuilt
+
+
+MODEL_CASES = [(TOY, TEDDY_MODEL, 2.2), (MUG, MUG_MODEL, 1.3)]
+RAY_GRID = 9  # rays per side of a box face
+
+
+def first_hit_depth(world, body, center, extents, axis, sign) -> float:
+    """How far inside the box face (axis, sign) the body's surface is, at its outermost."""
+    half = np.asarray(extents) / 2
+    others = [a for a in range(3) if a != axis]
+    starts, ends = [], []
+    for u in np.linspace(-1.0, 1.0, RAY_GRID):
+        for v in np.linspace(-1.0, 1.0, RAY_GRID):
+            point = np.array(center, dtype=float)
+            point[others[0]] += u * half[others[0]]
+            point[others[1]] += v * half[others[1]]
+            start, end = point.copy(), point.copy()
+            start[axis] += sign * (half[axis] + 0.1)
+            end[axis] -= sign * (half[axis] + 0.1)
+            starts.append(start.tolist())
+            ends.append(end.tolist())
+    hits = p.rayTestBatch(starts, ends, physicsClientId=world.client)
+    reach = [sign * (h[3][axis] - center[axis]) for h in hits if h[0] == body]
+    return float(half[axis] - max(reach))
+
+
+@pytest.mark.parametrize(("type_", "model", "scale"), MODEL_CASES, ids=["teddy", "mug"])
+def test_pybullet_data_models_are_built_to_their_state_box(domain, type_, model, scale):
+    table = resting(TABLE, "table", (1.0, 0.0), (0.6, 1.0, 0.75))
+    extents = model.extents_at(scale)
+    item = resting(type_, "item", (1.0, 0.1), extents, base_z=0.75)
+    state = state_of(table, item)
+    world = domain.physics
+    world.sync(state)
+    body = world.body_of[item[0]]
+    position, quat = world.pose(body)
+    assert np.allclose(position, state[item[0]][:3], atol=1e-6)
+    assert np.allclose(quat, state[item[0]][3:7], atol=1e-6)
+    # The collision geometry fills the state's box: rays cast at it (alone, in the air)
+    # from each side first touch it at the box's faces.
+    alone = state_of(resting(type_, "item", (0.0, 0.0), extents, base_z=1.0))
+    world.sync(alone)
+    floating = world.body_of[item[0]]
+    for axis in range(3):
+        for sign in (-1.0, 1.0):
+            depth = first_hit_depth(world, floating, alone[item[0]][:3], extents, axis, sign)
+            assert abs(depth) < MESH_PADDING, (axis, sign, depth)
+    # At rest in the state's pose (the teddy's rest tilt included): a settle keeps it there.
+    world.sync(state)
+    body = world.body_of[item[0]]
+    world.settle(20)
+    settled, settled_quat = world.pose(body)
+    assert np.linalg.norm(settled - state[item[0]][:3]) < SETTLE_DRIFT
+    assert np.allclose(settled_quat, state[item[0]][3:7], atol=SETTLE_DRIFT)
+
+
+def test_a_step_with_a_model_is_deterministic_whatever_ran_before(domain):
+    table = resting(TABLE, "table", (1.0, 0.0), (0.6, 1.0, 0.75))
+    mug = resting(MUG, "mug0", (0.85, 0.0), MUG_MODEL.extents_at(1.3), yaw=0.3, base_z=0.75)
+    box = resting(STORAGE_BOX, "box", (-0.8, 0.8), (0.6, 0.45, 0.22), open=1.0)
+    state = state_of(table, mug, box, robot=robot_at(0.2, 0.0, 0.0))
+    objs = {o.name: o for o in state.objects}
+    grasp = OPS["GraspFromSurface"].ground((objs["mug0"], objs["table"]))
+    held = domain.step(state, grasp, np.array([0.0, 0.0, 0.1]))
+    assert held is not None, domain.last_failure
+    near = domain.step(held, OPS["NavigateTo"].ground((objs["box"],)), np.array([0.55, -0.1]))
+    place = OPS["PlaceInside"].ground((objs["mug0"], objs["box"]))
+    params = domain.handcrafted_draw(near, place, np.random.default_rng(0))[0]
+    params[:2] = 0.0  # the box's centre: the mug fits in any yaw
+    first = domain.step(near, place, params)
+    for dx in (-0.1, 0.1):
+        domain.step(near, place, np.array([dx, 0.05, params[2]]))
+    again = domain.step(State({o: v.copy() for o, v in near.data.items()}), place, params)
+    assert first is not None and again is not None
+    assert domain.inside(first, objs["mug0"], objs["box"])
+    for obj in first.objects:
+        assert np.array_equal(first[obj], again[obj]), obj.name
