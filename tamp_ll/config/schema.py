@@ -91,16 +91,31 @@ class LifelongConfig:
 
 
 @dataclass
-class BenchmarkConfig:
-    """`experiment=benchmark`: sampling, training and planning speed."""
+class DiagnoseConfig:
+    """`experiment=diagnose`: probes of the mixture's components at every call."""
 
-    uniform_problems: int = 20
-    batch_sizes: list[int] = field(default_factory=lambda: [1, 25, 1000])
-    sampling_steps: list[int] = field(default_factory=lambda: [100, 50, 20, 10, 5])
-    repeats: int = 20
-    train_steps: int = 200
-    side_by_side_train_problems: int = 100
+    bank_checkpoint: str | None = None  # a bank.pt of experiment=offline
+    num_problems: int = 20  # evaluation problems planned (the offline evaluation's stream)
+    candidates: int = 5  # extra proposals drawn and simulated per component and call
+    max_calls: int = 3000  # sampler calls probed (later calls are planned unprobed)
+
+
+@dataclass
+class BenchmarkConfig:
+    """`experiment=benchmark`: sampling, training and planning speed (docs/performance.md)."""
+
+    sections: list[str] = field(
+        default_factory=lambda: ["uniform", "sampling", "training", "side_by_side"]
+    )
+    uniform_problems: int = 20  # books problems the uniform sampler plans
+    batch_sizes: list[int] = field(default_factory=lambda: [1, 25, 1000])  # candidates per pass
+    sampling_steps: list[int] = field(default_factory=lambda: [100, 50, 20, 10, 5])  # k
+    repeats: int = 20  # timing repeats (the fastest counts)
+    train_steps: int = 200  # gradient steps of the timed fit
+    train_batch_size: int = 512
+    side_by_side_train_problems: int = 100  # K of the bank trained for the side-by-side run
     side_by_side_eval_problems: int = 20
+    side_by_side_baseline: bool = True  # also the mixture with the 100-step torch sampler
 
 
 @dataclass
@@ -126,6 +141,7 @@ class RunConfig:
     offline: OfflineConfig | None = None
     visualize: VisualizeConfig | None = None
     lifelong: LifelongConfig | None = None
+    diagnose: DiagnoseConfig | None = None
     benchmark: BenchmarkConfig | None = None
 
 

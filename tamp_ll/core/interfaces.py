@@ -90,7 +90,17 @@ class Domain(ABC):
     def aux_signals(
         self, state: State, ground_op: GroundOperator, params: np.ndarray
     ) -> np.ndarray:
-        """Intended geometric effect of params, computed analytically (no simulation)."""
+        """Intended geometric effect of params, computed analytically (no simulation).
+
+        It must depend on the state only through the operator's features (`features`):
+        learned samplers cache candidates, and their scores, per feature vector.
+        """
+
+    def aux_signals_batch(
+        self, state: State, ground_op: GroundOperator, params: np.ndarray
+    ) -> np.ndarray:
+        """`aux_signals` of each row of params (n, d) -> (n, D); domains may vectorize it."""
+        return np.stack([self.aux_signals(state, ground_op, p) for p in params])
 
     def render(
         self, state: State, path: str | Path, plan: Sequence[PlanStep] | None = None

@@ -49,6 +49,7 @@ from tamp_ll.learning.dataset import TransitionDataset
 from tamp_ll.learning.demonstrations import DemonstrationCache
 from tamp_ll.learning.updates import update_bank
 from tamp_ll.models.bank import CheckpointError, ModelBank, ModelSpec
+from tamp_ll.models.sampling import apply_sampling_settings
 from tamp_ll.samplers.base import LearnedSampler, required_models
 from tamp_ll.samplers.weighting import ReferenceData
 
@@ -104,7 +105,7 @@ def validate(cfg: DictConfig) -> None:
     for entry in eval_entries(cfg):
         build_sampler(sampler_node(entry), domain)
     if off.bank_checkpoint:
-        load_banks(Path(str(off.bank_checkpoint)), members_of(cfg, domain))
+        load_banks(Path(str(off.bank_checkpoint)), members_of(cfg, domain), container(cfg.model))
 
 
 # ----- banks --------------------------------------------------------------------------------
@@ -117,20 +118,30 @@ def bank_paths(run_dir: Path, members: list[tuple[str, Any]]) -> dict[str, Path]
     return paths
 
 
-def load_banks(path: Path, members: list[tuple[str, Any]]) -> dict[str, ModelBank]:
-    """Banks from `offline.bank_checkpoint`: one bank.pt, or a run's directory of banks."""
+def load_banks(
+    path: Path, members: list[tuple[str, Any]], model_config: dict[str, Any]
+) -> dict[str, ModelBank]:
+    """Banks from `offline.bank_checkpoint`: one bank.pt, or a run's directory of banks.
+
+    They sample with this run's `model` sampling settings (k, eta, backend, batch size), not
+    the ones stored with them, so one bank can be evaluated at several k.
+    """
     try:
         if path.is_file():
             bank = ModelBank.load(path)
-            return {name: bank for name in [*(m for m, _ in members), CROSS_DOMAIN]}
-        if path.is_dir():
-            banks = {}
-            for name, file in bank_paths(path, members).items():
-                banks[name] = ModelBank.load(file)
-            return banks
-        raise CheckpointError(f"bank checkpoint not found: {path}")
+            banks = {name: bank for name in [*(m for m, _ in members), CROSS_DOMAIN]}
+        elif path.is_dir():
+            banks = {name: ModelBank.load(file) for name, file in bank_paths(path, members).items()}
+        else:
+            raise CheckpointError(f"bank checkpoint not found: {path}")
     except CheckpointError as exc:
         raise ConfigError(f"bad offline.bank_checkpoint: {exc}") from exc
+    try:
+        for bank in {id(b): b for b in banks.values()}.values():
+            apply_sampling_settings(bank, model_config)
+    except ValueError as exc:
+        raise ConfigError(f"bad model sampling settings: {exc}") from exc
+    return banks
 
 
 def _specs(samplers: dict[str, Any], scope: str) -> list[ModelSpec]:
@@ -352,7 +363,7 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
     status = "success"
     try:
         if off.bank_checkpoint:
-            banks = load_banks(Path(str(off.bank_checkpoint)), members)
+            banks = load_banks(Path(str(off.bank_checkpoint)), members, container(cfg.model))
             summary["bank_checkpoint"] = str(off.bank_checkpoint)
             summary["num_train_problems"] = banks[members[0][0]].meta.get("num_train_problems")
         else:

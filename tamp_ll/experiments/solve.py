@@ -37,11 +37,16 @@ def make_sampler(cfg: DictConfig, domain: Any) -> Any:
         sampler = build_sampler(cfg.sampler, domain)
     except CheckpointError as exc:
         raise ConfigError(f"bad sampler config: {exc}") from exc
-    if isinstance(sampler, LearnedSampler) and sampler.bank is None:
-        raise ConfigError(
-            "this sampler needs a trained bank: sampler.checkpoint=<run dir of "
-            "experiment=offline>/bank.pt"
-        )
+    if isinstance(sampler, LearnedSampler):
+        if sampler.bank is None:
+            raise ConfigError(
+                "this sampler needs a trained bank: sampler.checkpoint=<run dir of "
+                "experiment=offline>/bank.pt"
+            )
+        try:  # the run's k, eta, backend and batch size, not the checkpoint's
+            sampler.use_sampling_settings(container(cfg.model))
+        except ValueError as exc:
+            raise ConfigError(f"bad model sampling settings: {exc}") from exc
     return sampler
 
 

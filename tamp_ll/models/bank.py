@@ -13,19 +13,18 @@ import zlib
 from collections.abc import Iterable, Mapping
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import torch
-from torch import nn
 
 from tamp_ll.core.interfaces import Domain
 from tamp_ll.core.io import atomic_path
 from tamp_ll.core.keys import controller_key, generic_key
 from tamp_ll.core.structs import GroundOperator
 from tamp_ll.models.config import DiffusionConfig, NSRTConfig
-from tamp_ll.models.diffusion import DiffusionModel
-from tamp_ll.models.nsrt import NSRTModel
+
+if TYPE_CHECKING:
+    from torch import nn
 
 CHECKPOINT_FORMAT = "tamp_ll.model_bank"
 CHECKPOINT_VERSION = 2
@@ -109,8 +108,15 @@ def key_seed(seed: int, name: str) -> int:
 
 
 def model_family(kind: str) -> type[nn.Module]:
-    """The network class of a bank table."""
-    return NSRTModel if kind == NSRT_KIND else DiffusionModel
+    """The network class of a bank table (imported here: Lightning is slow to import, and a
+    run with a uniform or hand-crafted sampler never needs it)."""
+    if kind == NSRT_KIND:
+        from tamp_ll.models.nsrt import NSRTModel
+
+        return NSRTModel
+    from tamp_ll.models.diffusion import DiffusionModel
+
+    return DiffusionModel
 
 
 class ModelBank:
@@ -225,7 +231,7 @@ class ModelBank:
         """Everything needed to rebuild the bank, as plain Python and tensors."""
 
         def pack(model: nn.Module) -> dict[str, Any]:
-            init = dict(model.hparams) if isinstance(model, DiffusionModel) else model.init_args
+            init = model.init_args if hasattr(model, "init_args") else dict(model.hparams)
             optimizers = _optimizer_states(model)
             return {"init": init, "state_dict": model.state_dict(), "optimizers": optimizers}
 
@@ -250,6 +256,8 @@ class ModelBank:
         """Write the checkpoint atomically (temporary file in the same folder, then rename)."""
         path = Path(path)
         with atomic_path(path) as tmp:
+            import torch
+
             torch.save(self.state(), tmp)
         return path
 
@@ -293,6 +301,8 @@ class ModelBank:
         if not path.is_file():
             raise CheckpointError(f"bank checkpoint not found: {path}")
         try:
+            import torch
+
             state = torch.load(path, map_location="cpu", weights_only=True)
         except Exception as exc:  # noqa: BLE001 - torch raises many types on bad files
             raise CheckpointError(
@@ -310,7 +320,7 @@ def _schema(fields: Mapping[str, Any]) -> ControllerSchema:
 
 def _optimizer_states(model: nn.Module) -> dict[str, Any]:
     """Adam states of a model's trainable parts (None where it was never fitted)."""
-    if isinstance(model, NSRTModel):
+    if hasattr(model, "regressor"):  # an NSRTModel: two networks, two optimizers
         return {
             "regressor": model.regressor.optimizer_state,
             "classifier": model.classifier.optimizer_state,
@@ -319,7 +329,7 @@ def _optimizer_states(model: nn.Module) -> dict[str, Any]:
 
 
 def _restore_optimizer_states(model: nn.Module, states: Mapping[str, Any]) -> None:
-    if isinstance(model, NSRTModel):
+    if hasattr(model, "regressor"):
         model.regressor.optimizer_state = states.get("regressor")
         model.classifier.optimizer_state = states.get("classifier")
     else:

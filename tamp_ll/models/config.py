@@ -13,7 +13,8 @@ from typing import Any
 from tamp_ll.core.settings import settings_from
 
 TRAINER_ACCELERATORS = ("cpu", "gpu", "cuda", "auto")
-SAMPLING_METHODS = ("ddpm", "ddim")
+SAMPLING_BACKENDS = ("numpy", "torch")  # the float32 NumPy pass, or the torch reference
+DEFAULT_SAMPLING_STEPS = 10  # k: the reverse steps of a draw (chosen in docs/performance.md)
 
 
 def _cuda_available() -> bool:
@@ -39,6 +40,10 @@ class DiffusionConfig:
     aux_loss_weight: float = 1.0
     time_embedding_dim: int | None = None  # None: the feature dimension (at least 8)
     candidate_batch_size: int = 25
+    # Sampling (run-time settings, not part of the trained network; docs/performance.md):
+    sampling_steps: int | None = None  # k <= T strided steps; null: DEFAULT_SAMPLING_STEPS (<= T)
+    sampling_eta: float = 1.0  # DDIM eta: 1 the DDPM posterior (k = T: ancestral), 0 deterministic
+    sampling_backend: str = "numpy"  # numpy (fast float32 pass) | torch (the reference)
 
     def __post_init__(self) -> None:
         positive_ints = (
@@ -70,6 +75,29 @@ class DiffusionConfig:
             )
         if not math.isfinite(self.aux_loss_weight) or self.aux_loss_weight < 0:
             raise ValueError(f"model.aux_loss_weight must be >= 0, got {self.aux_loss_weight}")
+        k = self.sampling_steps
+        if k is not None and (
+            not isinstance(k, int) or isinstance(k, bool) or not 1 <= k <= self.num_diffusion_steps
+        ):
+            raise ValueError(
+                f"model.sampling_steps must be in [1, model.num_diffusion_steps = "
+                f"{self.num_diffusion_steps}], got {self.sampling_steps}"
+            )
+        eta = self.sampling_eta
+        if isinstance(eta, bool) or not isinstance(eta, int | float) or not 0.0 <= eta <= 1.0:
+            raise ValueError(f"model.sampling_eta must be in [0, 1], got {eta!r}")
+        if self.sampling_backend not in SAMPLING_BACKENDS:
+            raise ValueError(
+                f"unknown model.sampling_backend '{self.sampling_backend}' "
+                f"(choose from: {', '.join(SAMPLING_BACKENDS)})"
+            )
+
+    @property
+    def reverse_steps(self) -> int:
+        """k, the reverse steps of one draw: sampling_steps, or the default capped at T."""
+        if self.sampling_steps is not None:
+            return self.sampling_steps
+        return min(DEFAULT_SAMPLING_STEPS, self.num_diffusion_steps)
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> DiffusionConfig:

@@ -12,6 +12,13 @@ from torch import nn
 
 from tamp_ll.models.config import DiffusionConfig, TrainerSettings
 from tamp_ll.models.fitting import Batch, fit_module
+from tamp_ll.models.sampling import (
+    SAMPLING_FIELDS,
+    NumpyDenoiser,
+    ReverseStep,
+    joint_denoiser,
+    model_schedule,
+)
 from tamp_ll.models.scaling import as_tensor, box_to_unit, fit_range, unit_to_box
 
 MIN_TIME_EMBEDDING_DIM = 8
@@ -168,6 +175,12 @@ class DiffusionModel(L.LightningModule):
         return steps
 
     # ----- sampling -------------------------------------------------------------------
+    def time_terms(self) -> torch.Tensor:
+        """The first layer's t term at every step 0..T, (T + 1, hidden_dim)."""
+        w_t = self.trunk[0].weight[:, self.x_dim + self.phi_dim :]
+        steps = torch.arange(self.config.num_diffusion_steps + 1)
+        return sinusoidal_embedding(steps, self.time_dim) @ w_t.T
+
     def _noise_predictor(self, xs: torch.Tensor):  # noqa: ANN202 - closure
         """predict_noise with x fixed: the first layer's x and t terms are computed once.
 
@@ -175,10 +188,9 @@ class DiffusionModel(L.LightningModule):
         reverse process is dominated by per-operation overhead.
         """
         first = self.trunk[0]
-        w_x, w_phi, w_t = first.weight.split([self.x_dim, self.phi_dim, self.time_dim], dim=1)
+        w_x, w_phi, _ = first.weight.split([self.x_dim, self.phi_dim, self.time_dim], dim=1)
         base = xs @ w_x.T + first.bias
-        steps = torch.arange(self.config.num_diffusion_steps + 1)
-        time_terms = sinusoidal_embedding(steps, self.time_dim) @ w_t.T
+        time_terms = self.time_terms()
         rest = self.trunk[1:]
 
         def predict(phi: torch.Tensor, step: int) -> torch.Tensor:
@@ -186,28 +198,71 @@ class DiffusionModel(L.LightningModule):
 
         return predict
 
+    def set_sampling(self, **settings: Any) -> None:
+        """Replace run-time sampling settings (`SAMPLING_FIELDS`); the network is untouched.
+
+        The new settings are validated with the rest of the config and stored in the
+        hyperparameters too, so a bank's `state()` hands them on to worker processes.
+        """
+        unknown = sorted(set(settings) - set(SAMPLING_FIELDS))
+        if unknown:
+            raise ValueError(f"not a sampling setting: {', '.join(unknown)}")
+        values = {**dict(self.hparams.get("config") or {}), **settings}
+        self.config = DiffusionConfig.from_dict(values)
+        self.hparams["config"] = values
+
+    def reverse_schedule(self) -> tuple[ReverseStep, ...]:
+        """The reverse steps of one draw under the configured k and eta."""
+        return model_schedule(self, self.config.reverse_steps, self.config.sampling_eta)
+
+    def _numpy_denoiser(self) -> NumpyDenoiser:
+        """The float32 NumPy copy of this model (cached outside it, rebuilt when it changes)."""
+        return joint_denoiser([self])
+
     @torch.inference_mode()
     def sample(self, x: np.ndarray, generator: torch.Generator) -> np.ndarray:
-        """One ancestral-sampling draw per row of x (n, x_dim) -> params (n, phi_dim) in the box."""
+        """One draw per row of x (n, x_dim) -> params (n, phi_dim) in the box.
+
+        k = `model.sampling_steps` strided steps with `model.sampling_eta` (models/sampling.py);
+        `model.sampling_backend` picks the NumPy pass or the torch reference.
+        """
+        x = np.atleast_2d(x)
+        if self.config.sampling_backend == "torch":
+            return self.sample_reference(x, generator)
+        k, eta = self.config.reverse_steps, self.config.sampling_eta
+        params, _ = self._numpy_denoiser().reverse(x[None], len(x), k, eta, [generator])
+        return params[0]
+
+    @torch.inference_mode()
+    def sample_reference(self, x: np.ndarray, generator: torch.Generator) -> np.ndarray:
+        """`sample` with torch ops: at k = T, eta = 1 exactly the original ancestral sampler."""
         xs = self.scale_x(np.atleast_2d(x))
         n = xs.shape[0]
         predict = self._noise_predictor(xs)
         phi = torch.randn(n, self.phi_dim, generator=generator)
-        betas = self.betas.double().tolist()
-        alpha_bar = self.alpha_bar.double().tolist()
-        for step in range(self.config.num_diffusion_steps, 0, -1):
-            eps = predict(phi, step)
-            a_t, a_prev, beta = alpha_bar[step], alpha_bar[step - 1], betas[step]
-            # Predict the clean params, clip them to the box, then take the posterior mean.
-            phi0 = ((phi - math.sqrt(1 - a_t) * eps) / math.sqrt(a_t)).clamp_(-1.0, 1.0)
-            phi = (math.sqrt(a_prev) * beta / (1 - a_t)) * phi0 + (
-                math.sqrt(1 - beta) * (1 - a_prev) / (1 - a_t)
-            ) * phi
-            if step > 1:
-                std = math.sqrt(beta * (1 - a_prev) / (1 - a_t))
-                phi = phi + std * torch.randn(n, self.phi_dim, generator=generator)
+        for step in self.reverse_schedule():
+            eps = predict(phi, step.t)
+            # Predict the clean params, clip them to the box, then step to the previous kept t.
+            phi0 = ((phi - step.noise_scale * eps) / step.signal_scale).clamp_(-1.0, 1.0)
+            phi = step.clean_coef * phi0 + step.current_coef * phi
+            if step.std > 0:
+                phi = phi + step.std * torch.randn(n, self.phi_dim, generator=generator)
         scaled = phi.clamp(-1.0, 1.0).double().numpy()
         return unit_to_box(scaled, self.param_low.numpy(), self.param_high.numpy())
+
+    @torch.inference_mode()
+    def draw_candidates(
+        self, x: np.ndarray, num: int, generator: torch.Generator
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """`num` draws at one state x (x_dim,) and the aux the model predicts for each."""
+        x = np.asarray(x, dtype=float)
+        if self.config.sampling_backend == "torch":
+            params = self.sample_reference(np.repeat(x[None, :], num, axis=0), generator)
+            return params, self.predict_aux(x, params)
+        xs = x.reshape(1, 1, self.x_dim)
+        k, eta = self.config.reverse_steps, self.config.sampling_eta
+        params, aux = self._numpy_denoiser().reverse(xs, num, k, eta, [generator])
+        return params[0], aux[0]
 
     @torch.inference_mode()
     def predict_aux(self, x: np.ndarray, phi: np.ndarray) -> np.ndarray:

@@ -8,20 +8,21 @@ train the union of what their methods need and hand each method the bank with `a
 
 from __future__ import annotations
 
+import time
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
-import torch
 
 from tamp_ll.core.interfaces import Domain, Sampler
 from tamp_ll.core.structs import GroundOperator, State
 from tamp_ll.models.bank import CheckpointError, ModelBank, ModelSpec
-from tamp_ll.models.diffusion import DiffusionModel
 from tamp_ll.samplers.handcrafted import HandcraftedDomain, HandcraftedSampler
 from tamp_ll.samplers.uniform import UniformSampler
 
 BASE_SAMPLERS = ("auto", "uniform", "handcrafted")
 TRAINING_SCOPES = ("domain", "all")
+FEATURE_CACHE = "sampler_features"  # State.cache entry: (id(domain), objects) -> features
 
 
 def make_base_sampler(domain: Domain, name: str = "auto") -> Sampler:
@@ -41,12 +42,18 @@ def required_models(sampler: Sampler) -> tuple[ModelSpec, ...]:
     return sampler.required_models() if isinstance(sampler, LearnedSampler) else ()
 
 
+CandidateRequest = tuple[str, str, Any]  # (table, key, model)
+Scorer = Callable[[np.ndarray, np.ndarray], np.ndarray]  # (params, predicted aux) -> errors
+
+
 class CandidateCache:
     """Batches of (params, predicted aux) from one reverse pass, handed out one at a time.
 
-    The reverse process costs about the same for 1 or 25 samples on a CPU, so a component
+    A reverse pass costs far less per candidate for 25 samples than for 1, so a component
     draws `batch_size` candidates per (table, key, x) and serves later calls at that state
-    from them. Cleared before every problem.
+    from them. Batches of several components that run out at the same call (the mixture's
+    specialized and generic models) are refilled in one stacked pass (models/sampling.py).
+    Cleared before every problem.
     """
 
     def __init__(self, batch_size: int) -> None:
@@ -54,30 +61,92 @@ class CandidateCache:
             raise ValueError(f"candidate batch size must be positive, got {batch_size}")
         self.batch_size = batch_size
         self._batches: dict[tuple[str, str, bytes], list[Any]] = {}
-        self.reverse_passes = 0
+        self.reverse_passes = 0  # one per model and refilled batch
+        self.joint_passes = 0  # stacked passes that refilled several models' batches
+        self.candidates_drawn = 0
+        self.candidates_used = 0
+        self.refill_s = 0.0  # wall time spent in reverse passes
 
     def clear(self) -> None:
-        """Forget every batch."""
+        """Forget every batch (the counters keep running)."""
         self._batches.clear()
 
     def __len__(self) -> int:
         return len(self._batches)
 
     def draw(
-        self, kind: str, key: str, model: DiffusionModel, x: np.ndarray, rng: np.random.Generator
+        self, kind: str, key: str, model: Any, x: np.ndarray, rng: np.random.Generator
     ) -> tuple[np.ndarray, np.ndarray]:
         """The next (params, predicted aux) of this (table, key, state)."""
-        cache_key = (kind, key, x.tobytes())
-        entry = self._batches.get(cache_key)
-        if entry is None or entry[2] >= len(entry[0]):
-            generator = torch.Generator().manual_seed(int(rng.integers(2**62)))
-            xs = np.repeat(x[None, :], self.batch_size, axis=0)
-            params = model.sample(xs, generator)
-            entry = self._batches[cache_key] = [params, model.predict_aux(x, params), 0]
-            self.reverse_passes += 1
-        index = entry[2]
-        entry[2] += 1
-        return entry[0][index], entry[1][index]
+        return self.draw_each([(kind, key, model)], x, rng)[0][:2]
+
+    def draw_each(
+        self,
+        requests: Sequence[CandidateRequest],
+        x: np.ndarray,
+        rng: np.random.Generator,
+        scorer: Scorer | None = None,
+    ) -> list[tuple[np.ndarray, np.ndarray, float | None]]:
+        """The next (params, predicted aux, error) of each (table, key, model) at state x.
+
+        Each batch that ran out takes one seed from `rng`, in request order, exactly as
+        separate `draw` calls would; the refills then run as one joint pass. `scorer`, when
+        given, computes every fresh candidate's aux error at once (vectorized), so a call
+        only looks its candidate's error up; without it the error is None.
+        """
+        import torch  # imported on first use: uniform runs never pay for it
+
+        state_key = x.tobytes()
+        entries: list[list[Any]] = []
+        refills: list[tuple[int, Any, Any]] = []
+        for position, (kind, key, model) in enumerate(requests):
+            cache_key = (kind, key, state_key)
+            entry = self._batches.get(cache_key)
+            if entry is None or entry[2] >= len(entry[0]):
+                generator = torch.Generator().manual_seed(int(rng.integers(2**62)))
+                entry = self._batches[cache_key] = [None, None, 0, None]
+                refills.append((position, model, generator))
+            entries.append(entry)
+        if refills:
+            start = time.perf_counter()
+            batches = self._refill([m for _, m, _ in refills], x, [g for _, _, g in refills])
+            self.refill_s += time.perf_counter() - start
+            for (position, _, _), (params, aux) in zip(refills, batches, strict=True):
+                entries[position][0], entries[position][1] = params, aux
+                if scorer is not None:
+                    entries[position][3] = scorer(params, aux)
+        drawn = []
+        for entry in entries:
+            index = entry[2]
+            entry[2] += 1
+            error = None if entry[3] is None else float(entry[3][index])
+            drawn.append((entry[0][index], entry[1][index], error))
+        self.candidates_used += len(drawn)
+        return drawn
+
+    def _refill(
+        self, models: list[Any], x: np.ndarray, generators: list[Any]
+    ) -> list[tuple[np.ndarray, np.ndarray]]:
+        """Fresh batches for models at x: one joint NumPy pass where the models allow."""
+        from tamp_ll.models.diffusion import DiffusionModel
+        from tamp_ll.models.sampling import draw_candidates_jointly, stackable
+
+        self.reverse_passes += len(models)
+        self.candidates_drawn += len(models) * self.batch_size
+        if all(isinstance(m, DiffusionModel) for m in models):
+            numpy_backend = all(m.config.sampling_backend == "numpy" for m in models)
+            if len(models) > 1 and numpy_backend and stackable(models):
+                self.joint_passes += 1
+                return draw_candidates_jointly(models, x, self.batch_size, generators)
+            return [
+                m.draw_candidates(x, self.batch_size, g)
+                for m, g in zip(models, generators, strict=True)
+            ]
+        batches = []
+        for model, generator in zip(models, generators, strict=True):  # duck-typed models
+            params = model.sample(np.repeat(x[None, :], self.batch_size, axis=0), generator)
+            batches.append((params, model.predict_aux(x, params)))
+        return batches
 
 
 class LearnedSampler(Sampler):
@@ -126,6 +195,19 @@ class LearnedSampler(Sampler):
         self.bank = bank
         self.cache = CandidateCache(self._candidate_batch_size or bank.config.candidate_batch_size)
 
+    def use_sampling_settings(self, model_config: Mapping[str, Any]) -> dict[str, Any]:
+        """Sample with a run's `model` sampling fields (k, eta, backend, batch size).
+
+        For a bank loaded from a checkpoint: the run's settings replace the stored ones
+        (`tamp_ll.models.sampling.apply_sampling_settings`); returns those applied.
+        """
+        from tamp_ll.models.sampling import apply_sampling_settings
+
+        bank = self.require_bank()
+        settings = apply_sampling_settings(bank, model_config)
+        self.attach(bank)
+        return settings
+
     def check_bank(self, bank: ModelBank) -> None:
         """Method-specific requirements on a compatible bank (none by default)."""
 
@@ -141,6 +223,20 @@ class LearnedSampler(Sampler):
     def reset(self) -> None:
         """Drop cached candidates (states of the previous problem)."""
         self.cache.clear()
+
+    def state_features(self, state: State, ground_op: GroundOperator) -> np.ndarray:
+        """The domain's features of (state, operator objects), kept in the state's cache.
+
+        The planner samples one state up to M times; states are immutable, so the features
+        are computed once per state and operator objects.
+        """
+        cached = state.cache.setdefault(FEATURE_CACHE, {})
+        key = (id(self.domain), ground_op.objects)
+        x = cached.get(key)
+        if x is None:
+            x = cached[key] = self.domain.features(state, ground_op.objects)
+            x.setflags(write=False)  # shared by every later call at this state
+        return x
 
     def base_draw(
         self, state: State, ground_op: GroundOperator, rng: np.random.Generator

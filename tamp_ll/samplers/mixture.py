@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from bisect import bisect_right
+from itertools import accumulate
+
 import numpy as np
 
 from tamp_ll.core.interfaces import Domain
@@ -13,6 +16,17 @@ from tamp_ll.samplers.weighting import Candidate, GeometricWeighting, MixtureCal
 
 # An untrained specialized model (a type never seen): fixed 0.5 generic + 0.5 base.
 UNKNOWN_TYPE_GENERIC_WEIGHT = 0.5
+
+
+def choose_index(weights: list[float], rng: np.random.Generator) -> int:
+    """`rng.choice(len(weights), p=weights)` without its array overhead: same draw, same result.
+
+    NumPy's choice normalizes the cumulative sum, takes one `rng.random()` and searches
+    it (side right); this does the same in plain floats.
+    """
+    cumulative = list(accumulate(weights))
+    total = cumulative[-1]
+    return bisect_right([c / total for c in cumulative], rng.random())
 
 
 class MixtureSampler(LearnedSampler):
@@ -38,6 +52,8 @@ class MixtureSampler(LearnedSampler):
         pooled = (SPECIALIZED, GENERIC)
         self.specs = tuple(ModelSpec(s.pooling, aux=self.weighting.aux) for s in pooled)
         self.last_weights: dict[str, float] = {}
+        # id(ground op) -> (the op, its table keys, its controller key); cleared per problem.
+        self._keys: dict[int, tuple[GroundOperator, dict[str, tuple[str, str]], str]] = {}
         super().__init__(
             domain, checkpoint, bank, base_sampler, candidate_batch_size, training_scope
         )
@@ -47,9 +63,12 @@ class MixtureSampler(LearnedSampler):
         return self.specs
 
     def check_bank(self, bank: ModelBank) -> None:
-        """Aux-error weightings need the bank's aux normalization."""
-        if self.weighting.aux == "geometric":
-            missing = sorted(k for k in bank.schemas if k not in bank.aux_norm)
+        """Aux-error weightings need the bank's aux normalization (for their aux target)."""
+        if self.weighting.needs_norm:
+            suffix = self.weighting.norm_suffix
+            missing = sorted(
+                k for k in bank.schemas if bank.norm_for(self.domain.name, k + suffix) is None
+            )
             if missing:
                 raise CheckpointError(
                     f"bank has no aux normalization for {', '.join(missing)}; it is estimated "
@@ -61,14 +80,9 @@ class MixtureSampler(LearnedSampler):
     ) -> tuple[np.ndarray, str, int]:
         """Params, the component that produced them and the samples spent."""
         bank = self.require_bank()
-        spec_table, gen_table = self.specs
-        controller = generic_key(self.domain, ground_op)
-        keys = {
-            SPECIALIZED.pooling: (spec_table.kind, specialized_key(self.domain, ground_op)),
-            GENERIC.pooling: (gen_table.kind, controller),
-        }
+        keys, controller = self._table_keys(ground_op)
         models = {name: bank.get(kind, key) for name, (kind, key) in keys.items()}
-        x = self.domain.features(state, ground_op.objects)
+        x = self.state_features(state, ground_op)
         base = self.base.source if hasattr(self.base, "source") else "base"
         if models[SPECIALIZED.pooling] is None:
             generic = models[GENERIC.pooling]
@@ -80,21 +94,45 @@ class MixtureSampler(LearnedSampler):
                 {GENERIC.pooling: 0.5, base: 0.5} if generic is not None else {base: 1.0}
             )
             return self.base_draw(state, ground_op, rng)
-        candidates: dict[str, Candidate] = {}
-        for name, model in models.items():
-            if model is None:
-                continue
-            kind, key = keys[name]
-            candidates[name] = Candidate(*self.cache.draw(kind, key, model, x, rng))
-        call = MixtureCall(
-            self.domain, state, ground_op, x, candidates, base, bank.aux_norm.get(controller)
-        )
+        # One candidate per trained component; their batches refill in one joint pass, and
+        # where the weighting can, every fresh candidate is scored there in one vectorized go.
+        trained = [name for name, model in models.items() if model is not None]
+        requests = [(*keys[name], models[name]) for name in trained]
+        norm = bank.norm_for(self.domain.name, controller + self.weighting.norm_suffix)
+
+        def scorer(params: np.ndarray, predicted: np.ndarray) -> np.ndarray | None:
+            return self.weighting.batch_errors(
+                self.domain, state, ground_op, params, predicted, norm
+            )
+
+        drawn = self.cache.draw_each(requests, x, rng, scorer)
+        candidates = {name: Candidate(*triple) for name, triple in zip(trained, drawn, strict=True)}
+        call = MixtureCall(self.domain, state, ground_op, x, candidates, base, norm)
         self.last_weights = weights = self.weighting.weights(call)
         names = list(weights)
-        choice = names[int(rng.choice(len(names), p=np.array([weights[n] for n in names])))]
+        choice = names[choose_index([weights[n] for n in names], rng)]
         if choice == base:
             return self.base_draw(state, ground_op, rng)
         return candidates[choice].params, choice, 1
+
+    def _table_keys(self, ground_op: GroundOperator) -> tuple[dict[str, tuple[str, str]], str]:
+        """(component -> (table, key)) and the controller key of an operator, kept per problem."""
+        known = self._keys.get(id(ground_op))
+        if known is not None and known[0] is ground_op:
+            return known[1], known[2]
+        spec_table, gen_table = self.specs
+        controller = generic_key(self.domain, ground_op)
+        keys = {
+            SPECIALIZED.pooling: (spec_table.kind, specialized_key(self.domain, ground_op)),
+            GENERIC.pooling: (gen_table.kind, controller),
+        }
+        self._keys[id(ground_op)] = (ground_op, keys, controller)
+        return keys, controller
+
+    def reset(self) -> None:
+        """Drop cached candidates and operator keys (those of the previous problem)."""
+        super().reset()
+        self._keys.clear()
 
     def describe(self) -> dict[str, object]:
         """Method, models, base sampler and weighting, for logs."""

@@ -49,6 +49,7 @@ class Candidate:
 
     params: np.ndarray
     predicted_aux: np.ndarray
+    error: float | None = None  # its aux error, when scored in the batch it came from
 
 
 @dataclass(frozen=True)
@@ -85,7 +86,8 @@ class Weighting(ABC):
     """Per-call component weights of the mixture."""
 
     aux = "geometric"  # the aux target its models are trained to predict
-    norm_suffix = ""  # which aux normalization it reads: `<controller key><suffix>`
+    needs_norm = True  # reads an aux normalization from the bank ...
+    norm_suffix = ""  # ... this one: `<controller key><suffix>`
     needs_reference = False  # fitted on an earlier run on the same problems (offline study)
     reference: str | None = None  # that run's eval_samplers entry (None: `<sampler>@uniform`)
 
@@ -95,6 +97,18 @@ class Weighting(ABC):
     def state(self) -> dict[str, Any]:
         """What `fit_reference` learned, picklable (sent to planning workers)."""
         return {}
+
+    def batch_errors(
+        self,
+        domain: Domain,
+        state: State,
+        ground_op: GroundOperator,
+        params: np.ndarray,
+        predicted: np.ndarray,
+        norm: np.ndarray | None,
+    ) -> np.ndarray | None:
+        """Every candidate's error of a fresh batch at once, or None (scored per call)."""
+        return None
 
     def load_state(self, state: dict[str, Any]) -> None:  # noqa: B027 - optional hook
         """Restore `state()`."""
@@ -111,12 +125,30 @@ class Weighting(ABC):
 class GeometricWeighting(Weighting):
     """The paper's rule: inverse normalized aux error; the base component's error is sqrt(D)."""
 
+    def batch_errors(
+        self,
+        domain: Domain,
+        state: State,
+        ground_op: GroundOperator,
+        params: np.ndarray,
+        predicted: np.ndarray,
+        norm: np.ndarray | None,
+    ) -> np.ndarray | None:
+        """`aux_error` of a whole batch, from the domain's vectorized aux signals."""
+        if norm is None:
+            return None
+        observed = domain.aux_signals_batch(state, ground_op, params)
+        return np.sqrt(np.sum(((np.asarray(predicted) - observed) / norm) ** 2, axis=1))
+
     def weights(self, call: MixtureCall) -> dict[str, float]:
         """1 / (err + eps) over the base and each candidate."""
         if call.aux_norm is None:
             raise ValueError("geometric weighting needs the aux normalization n_d")
         errors = {call.base_source: uniform_error(len(call.aux_norm))}
         for name, candidate in call.candidates.items():
+            if candidate.error is not None:
+                errors[name] = candidate.error
+                continue
             observed = call.domain.aux_signals(call.state, call.ground_op, candidate.params)
             errors[name] = aux_error(candidate.predicted_aux, observed, call.aux_norm)
         return inverse_error_weights(errors)
@@ -124,6 +156,8 @@ class GeometricWeighting(Weighting):
 
 class UniformWeighting(Weighting):
     """Ablation: every available component weighs the same (1/3 each with two learned)."""
+
+    needs_norm = False
 
     def weights(self, call: MixtureCall) -> dict[str, float]:
         """Equal weights."""
@@ -175,6 +209,7 @@ class ProportionalWeighting(Weighting):
     of a reference run (the `uniform` weighting on the same problems)."""
 
     needs_reference = True
+    needs_norm = False
 
     def __init__(self, reference: str | None = None) -> None:
         self.reference = reference  # None: the same sampler with the uniform weighting
@@ -218,6 +253,7 @@ class ClassifierWeighting(Weighting):
     produced the reference run's valid samples; its probabilities are the weights."""
 
     needs_reference = True
+    needs_norm = False
 
     def __init__(
         self,

@@ -74,13 +74,27 @@ def bimodal_model():
     return model
 
 
-def test_bimodal_distribution_covers_both_modes_and_little_else(bimodal_model):
-    samples = bimodal_model.sample(np.zeros((2000, 1)), torch.Generator().manual_seed(1))
+def mode_shares(model, steps):
+    """(share near either mode, share near each mode) of 2000 draws with k = steps."""
+    model.set_sampling(sampling_steps=steps)
+    samples = model.sample(np.zeros((2000, 1)), torch.Generator().manual_seed(1))
+    model.set_sampling(sampling_steps=None)
     distances = np.linalg.norm(samples[:, None, :] - MODES[None], axis=2)
     near = distances.min(axis=1) < 0.2  # tolerance: 4 standard deviations of each mode
-    share = [(distances[:, k] < 0.2).mean() for k in range(2)]
-    assert near.mean() >= 0.9  # at most 10% of the mass away from both modes
+    return near.mean(), [(distances[:, k] < 0.2).mean() for k in range(2)]
+
+
+def test_bimodal_distribution_covers_both_modes_and_little_else(bimodal_model):
+    near, share = mode_shares(bimodal_model, 100)  # k = T: the full ancestral sampler
+    assert near >= 0.9  # at most 10% of the mass away from both modes
     assert min(share) >= 0.35  # each mode keeps at least 35% (data: 50/50)
+
+
+def test_few_step_sampling_keeps_both_modes(bimodal_model):
+    # Fewer steps blur a density fit (docs/performance.md): k = 10 still puts ~90% of the
+    # mass on the modes and keeps both; k = 5 loses more.
+    near, share = mode_shares(bimodal_model, 10)
+    assert near >= 0.8 and min(share) >= 0.35
 
 
 def test_sampling_is_seeded(bimodal_model):
@@ -142,3 +156,13 @@ def test_unknown_or_impossible_model_settings_are_named():
         DiffusionConfig(epochs=0)
     with pytest.raises(ValueError, match="model.candidate_batch_size"):
         DiffusionConfig(candidate_batch_size=-3)
+
+
+@pytest.mark.parametrize(("steps", "eta"), [(100, 1.0), (10, 1.0), (10, 0.0), (5, 1.0)])
+def test_numpy_pass_matches_the_reference_on_a_trained_model(bimodal_model, steps, eta):
+    bimodal_model.set_sampling(sampling_steps=steps, sampling_eta=eta)
+    x = np.zeros((300, 1))  # above NUMPY_PRODUCT_ROWS: the torch-products branch too
+    fast = bimodal_model.sample(x, torch.Generator().manual_seed(4))
+    reference = bimodal_model.sample_reference(x, torch.Generator().manual_seed(4))
+    bimodal_model.set_sampling(sampling_steps=None, sampling_eta=1.0)
+    np.testing.assert_allclose(fast, reference, atol=1e-4)

@@ -540,9 +540,41 @@ class PlanarDomain(Domain):
             return np.concatenate([center, geo.to_frame(center, cvec[:2], float(cvec[YAW]))])
         raise ValueError(f"unknown controller {name}")
 
-    def aux_distance(
+    def aux_signals_batch(
         self, state: State, ground_op: GroundOperator, params: np.ndarray
-    ) -> float:
+    ) -> np.ndarray:
+        """`aux_signals` of many params at once: the mixture scores a batch of candidates."""
+        controller = ground_op.controller
+        params = np.clip(np.atleast_2d(params), controller.low_array, controller.high_array)
+        name = controller.name
+        if name == NAVIGATE.name:
+            obj = ground_op.objects[0]
+            vec = state[obj]
+            x, y, w, l, yaw = rect_pose(vec)
+            center, turn = np.array([x, y]), geo.rotation(yaw)
+            local = params[:, :2] * np.array([w / 2 + NAV_MARGIN, l / 2 + NAV_MARGIN])
+            target = center + local @ turn.T
+            target_local = (target - center) @ turn
+            nearest = np.stack([self.nav_reference(state, obj, t) for t in target_local])
+            distance = np.linalg.norm(target_local - nearest, axis=1)
+            return np.concatenate([distance[:, None], nearest, target, target_local], axis=1)
+        robot = state[ROBOT]
+        if name == PICK.name:
+            vec = state[ground_op.objects[0]]
+            reach = geo.ROBOT_RADIUS + geo.GRIPPER_MAX_LENGTH * params[:, 0]
+            tip = robot[:2] + reach[:, None] * geo.heading(float(robot[2]))
+            local = (tip - vec[:2]) @ geo.rotation(float(vec[YAW]))
+            return np.concatenate([tip, local], axis=1)
+        if name == PLACE.name:
+            obj, container = ground_op.objects
+            shift = geo.GRIPPER_MAX_LENGTH * (params[:, 0] - float(robot[EXTENSION_IDX]))
+            center = state[obj][:2] + shift[:, None] * geo.heading(float(robot[2]))
+            cvec = state[container]
+            local = (center - cvec[:2]) @ geo.rotation(float(cvec[YAW]))
+            return np.concatenate([center, local], axis=1)
+        return super().aux_signals_batch(state, ground_op, params)
+
+    def aux_distance(self, state: State, ground_op: GroundOperator, params: np.ndarray) -> float:
         """One geometric label: how far the intended point is from its reference.
 
         NavigateTo: the target base position to the nearest point of the object (a cup's

@@ -1,0 +1,274 @@
+"""`experiment=diagnose`: does the mixture's aux error pick the component whose proposal works?
+
+Plans fresh problems with a trained bank's mixture (`diagnose.bank_checkpoint`) exactly as
+an evaluation does, and at every sampler call also draws `diagnose.candidates` extra
+proposals from each component (specialized, generic, and the base sampler) with a separate
+generator, simulates each one (valid = the step succeeds with its add effects) and records
+each learned candidate's aux error and the mixture's weights. `diagnostics.md` reports, per
+controller: how the weights are spread, how often each component's proposals are valid,
+how well a lower aux error predicts validity (AUC), how often the lower-error component is
+the valid one when exactly one of the two is, and how valid the candidate with the lowest
+error among several of a component is.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections import defaultdict
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from omegaconf import DictConfig
+
+from tamp_ll.config.loading import ConfigError
+from tamp_ll.core.interfaces import Domain, Sampler
+from tamp_ll.core.io import write_json_atomic
+from tamp_ll.core.keys import generic_key, specialized_key
+from tamp_ll.core.seeding import problem_rngs, seed_everything
+from tamp_ll.core.structs import GroundOperator, State
+from tamp_ll.experiments.common import (
+    RunContext,
+    build_domain,
+    build_planner_config,
+    build_sampler,
+    check_task_generation,
+    container,
+    positive_int,
+)
+from tamp_ll.models.bank import CheckpointError, ModelBank
+from tamp_ll.models.sampling import apply_sampling_settings
+from tamp_ll.planning.sesame import SeSamEPlanner
+from tamp_ll.samplers.mixture import MixtureSampler
+from tamp_ll.samplers.weighting import aux_error, uniform_error
+
+log = logging.getLogger(__name__)
+EVAL_STREAM = 2  # the offline evaluation's problems
+LEARNED = ("specialized", "generic")
+
+
+def validate(cfg: DictConfig) -> None:
+    """A mixture sampler, a bank checkpoint that fits the domain, positive sizes."""
+    diag = cfg.diagnose
+    positive_int(cfg, "diagnose.num_problems")
+    positive_int(cfg, "diagnose.candidates")
+    positive_int(cfg, "diagnose.max_calls")
+    if not diag.bank_checkpoint:
+        raise ConfigError("experiment=diagnose needs diagnose.bank_checkpoint=<bank.pt>")
+    domain = build_domain(cfg)
+    check_task_generation(domain)
+    sampler = _mixture(cfg, domain)
+    del sampler
+
+
+def _mixture(cfg: DictConfig, domain: Domain) -> MixtureSampler:
+    try:
+        bank = ModelBank.load(str(cfg.diagnose.bank_checkpoint))
+        apply_sampling_settings(bank, container(cfg.model))
+        sampler = build_sampler(cfg.sampler, domain, bank=bank)
+    except CheckpointError as exc:
+        raise ConfigError(f"bad diagnose.bank_checkpoint: {exc}") from exc
+    except ValueError as exc:
+        raise ConfigError(f"bad model sampling settings: {exc}") from exc
+    if not isinstance(sampler, MixtureSampler):
+        raise ConfigError("experiment=diagnose studies a mixture: use sampler=mixture")
+    return sampler
+
+
+@dataclass
+class ControllerStats:
+    """What the probes saw at one controller's calls."""
+
+    calls: int = 0
+    weights: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
+    valid: dict[str, list[bool]] = field(default_factory=lambda: defaultdict(list))
+    errors: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
+    first_valid: dict[str, list[bool]] = field(default_factory=lambda: defaultdict(list))
+    best_of_n_valid: dict[str, list[bool]] = field(default_factory=lambda: defaultdict(list))
+    disagreements: int = 0  # calls where exactly one learned component's first proposal works
+    lower_error_right: int = 0  # ... and the component with the lower error is that one
+
+
+class ProbingSampler(Sampler):
+    """Passes every call to the mixture; first probes each component with its own generator."""
+
+    def __init__(self, mixture: MixtureSampler, candidates: int, max_calls: int, seed: int) -> None:
+        self.mixture, self.candidates, self.max_calls = mixture, candidates, max_calls
+        self.rng = np.random.default_rng([seed, 31])
+        self.stats: dict[str, ControllerStats] = defaultdict(ControllerStats)
+        self.probed = 0
+
+    def reset(self) -> None:
+        """Reset the mixture (its candidate cache)."""
+        self.mixture.reset()
+
+    def sample(
+        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+    ) -> tuple[np.ndarray, str]:
+        """The mixture's proposal."""
+        return self.sample_with_cost(state, ground_op, rng)[:2]
+
+    def sample_with_cost(
+        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+    ) -> tuple[np.ndarray, str, int]:
+        """Probe (while under the probe budget), then the mixture's own draw."""
+        if self.probed < self.max_calls:
+            self._probe(state, ground_op)
+        result = self.mixture.sample_with_cost(state, ground_op, rng)
+        if self.probed <= self.max_calls and self.mixture.last_weights:
+            stats = self.stats[generic_key(self.mixture.domain, ground_op)]
+            for name, weight in self.mixture.last_weights.items():
+                stats.weights[name].append(weight)
+        return result
+
+    def _valid(self, state: State, op: GroundOperator, params: np.ndarray) -> bool:
+        domain = self.mixture.domain
+        after = domain.step(state, op, op.controller.clip(params))
+        return after is not None and op.add_effects <= domain.abstract(after)
+
+    def _probe(self, state: State, op: GroundOperator) -> None:
+        import torch
+
+        mixture, domain = self.mixture, self.mixture.domain
+        bank = mixture.require_bank()
+        key = generic_key(domain, op)
+        models = {
+            "specialized": bank.get(mixture.specs[0].kind, specialized_key(domain, op)),
+            "generic": bank.get(mixture.specs[1].kind, key),
+        }
+        if models["specialized"] is None or models["generic"] is None:
+            return  # the unknown-type rule applies: nothing to weigh
+        self.probed += 1
+        stats = self.stats[key]
+        stats.calls += 1
+        x = domain.features(state, op.objects)
+        norm = bank.norm_for(domain.name, key)
+        first: dict[str, tuple[bool, float]] = {}
+        for name, model in models.items():
+            generator = torch.Generator().manual_seed(int(self.rng.integers(2**62)))
+            params = model.sample(np.repeat(x[None], self.candidates, axis=0), generator)
+            predicted = model.predict_aux(x, params)
+            errors, valid = [], []
+            for p, f in zip(params, predicted, strict=True):
+                errors.append(aux_error(f, domain.aux_signals(state, op, p), norm))
+                valid.append(self._valid(state, op, p))
+            stats.errors[name] += errors
+            stats.valid[name] += valid
+            stats.first_valid[name].append(valid[0])
+            stats.best_of_n_valid[name].append(valid[int(np.argmin(errors))])
+            first[name] = (valid[0], errors[0])
+        low, high = op.controller.low_array, op.controller.high_array
+        base = [self._valid(state, op, self.rng.uniform(low, high)) for _ in range(self.candidates)]
+        stats.valid["base"] += base
+        (spec_ok, spec_err), (gen_ok, gen_err) = first["specialized"], first["generic"]
+        if spec_ok != gen_ok:
+            stats.disagreements += 1
+            lower = "specialized" if spec_err < gen_err else "generic"
+            stats.lower_error_right += int((lower == "specialized") == spec_ok)
+
+
+def auc(scores_valid: list[float], scores_invalid: list[float]) -> float | None:
+    """P(score of a valid proposal > score of an invalid one), ties half (Mann-Whitney)."""
+    if not scores_valid or not scores_invalid:
+        return None
+    a, b = np.asarray(scores_valid)[:, None], np.asarray(scores_invalid)[None, :]
+    return float(np.mean((a > b) + 0.5 * (a == b)))
+
+
+def report(stats: dict[str, ControllerStats], aux_dims: dict[str, int]) -> dict[str, Any]:
+    """Per controller: weights, validity, AUC of -error, the lower-error choice, best of n."""
+    out = {}
+    for key, s in sorted(stats.items()):
+        entry: dict[str, Any] = {"calls": s.calls, "base_error": uniform_error(aux_dims[key])}
+        entry["weight_quartiles"] = {
+            name: np.percentile(w, [25, 50, 75]).round(3).tolist() for name, w in s.weights.items()
+        }
+        entry["mean_weight"] = {name: float(np.mean(w)) for name, w in s.weights.items()}
+        entry["valid_rate"] = {name: float(np.mean(v)) for name, v in s.valid.items() if v}
+        entry["error_auc"] = {}
+        entry["median_error"] = {}
+        for name in LEARNED:
+            errors, valid = np.asarray(s.errors[name]), np.asarray(s.valid[name], dtype=bool)
+            if len(errors):
+                entry["error_auc"][name] = auc(
+                    (-errors[valid]).tolist(), (-errors[~valid]).tolist()
+                )
+                entry["median_error"][name] = float(np.median(errors))
+        entry["best_of_n_valid_rate"] = {
+            name: float(np.mean(v)) for name, v in s.best_of_n_valid.items() if v
+        }
+        entry["first_valid_rate"] = {
+            name: float(np.mean(v)) for name, v in s.first_valid.items() if v
+        }
+        entry["disagreements"] = s.disagreements
+        entry["lower_error_right"] = (
+            s.lower_error_right / s.disagreements if s.disagreements else None
+        )
+        out[key] = entry
+    return out
+
+
+def markdown(diagnostics: dict[str, Any], candidates: int) -> str:
+    """The per-controller table."""
+
+    def pct(value: float | None) -> str:
+        return (
+            "-"
+            if value is None or (isinstance(value, float) and math.isnan(value))
+            else f"{value:.0%}"
+        )
+
+    lines = [
+        f"| controller | calls | mean weight spec / gen / base | valid spec / gen / base | "
+        f"AUC of -err spec / gen | lower error right | best of {candidates} valid spec / gen |",
+        "|---|---:|---|---|---|---:|---|",
+    ]
+    for key, e in diagnostics.items():
+        w, v, a, b = e["mean_weight"], e["valid_rate"], e["error_auc"], e["best_of_n_valid_rate"]
+        base = next((n for n in w if n not in LEARNED), None)
+        lines.append(
+            f"| {key} | {e['calls']} | {w.get('specialized', 0):.2f} / {w.get('generic', 0):.2f}"
+            f" / {w.get(base, 0) if base else 0:.2f} | {pct(v.get('specialized'))} / "
+            f"{pct(v.get('generic'))} / {pct(v.get('base'))} | "
+            f"{a.get('specialized') or 0:.2f} / {a.get('generic') or 0:.2f} | "
+            f"{pct(e['lower_error_right'])} ({e['disagreements']}) | "
+            f"{pct(b.get('specialized'))} / {pct(b.get('generic'))} |"
+        )
+    return "\n".join(lines)
+
+
+def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
+    """Plan with the probed mixture; write diagnostics.json and diagnostics.md."""
+    diag = cfg.diagnose
+    seed_everything(ctx.seed, cfg.torch_threads)
+    domain = build_domain(cfg)
+    mixture = _mixture(cfg, domain)
+    probe = ProbingSampler(mixture, int(diag.candidates), int(diag.max_calls), ctx.seed)
+    planner = SeSamEPlanner(domain, build_planner_config(cfg))
+    start = time.perf_counter()
+    solved = 0
+    for index in range(int(diag.num_problems)):
+        task_rng, plan_rng = problem_rngs(ctx.seed, index, EVAL_STREAM)
+        task = domain.sample_task(task_rng)
+        solved += planner.solve(task, probe, plan_rng).solved
+    aux_dims = {key: len(mixture.require_bank().norm_for(domain.name, key)) for key in probe.stats}
+    diagnostics = report(probe.stats, aux_dims)
+    table = markdown(diagnostics, int(diag.candidates))
+    Path(ctx.run_dir / "diagnostics.md").write_text(table + "\n")
+    summary = {
+        "experiment": "diagnose",
+        "domain": domain.name,
+        "bank_checkpoint": str(diag.bank_checkpoint),
+        "num_problems": int(diag.num_problems),
+        "num_solved": solved,
+        "probed_calls": probe.probed,
+        "controllers": diagnostics,
+        "wall_time_s": time.perf_counter() - start,
+        **ctx.identity,
+    }
+    write_json_atomic(ctx.run_dir / "diagnostics.json", summary)
+    log.info("mixture diagnostics on %s:\n%s", domain.name, table)
+    return summary
