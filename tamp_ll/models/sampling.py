@@ -255,11 +255,16 @@ class NumpyDenoiser:
         else:
             product = np.matmul
 
+        w_phi = _as_tensor(self.w_phi)
+
         def trunk(phi: np.ndarray, terms: tuple[np.ndarray, ...]) -> np.ndarray:
             h = buffers[0]
-            product(phi, self.w_phi, out=h)
-            for term in terms:
-                h += term
+            if len(terms) == 1:  # one state: its first-layer terms broadcast over the rows
+                torch.baddbmm(_as_tensor(terms[0]), _as_tensor(phi), w_phi, out=views[0])
+            else:
+                product(phi, self.w_phi, out=h)
+                for term in terms:
+                    h += term
             np.maximum(h, 0.0, out=h)
             for j, (weight, bias) in enumerate(self.hidden):
                 torch.baddbmm(bias, views[j], weight, out=views[j + 1])

@@ -86,13 +86,15 @@ class CandidateCache:
         x: np.ndarray,
         rng: np.random.Generator,
         scorer: Scorer | None = None,
+        consume: bool = True,
     ) -> list[tuple[np.ndarray, np.ndarray, float | None]]:
         """The next (params, predicted aux, error) of each (table, key, model) at state x.
 
         Each batch that ran out takes one seed from `rng`, in request order, exactly as
         separate `draw` calls would; the refills then run as one joint pass. `scorer`, when
         given, computes every fresh candidate's aux error at once (vectorized), so a call
-        only looks its candidate's error up; without it the error is None.
+        only looks its candidate's error up; without it the error is None. With
+        `consume=False` the candidates stay at the head of their batches until `consume`.
         """
         import torch  # imported on first use: uniform runs never pay for it
 
@@ -118,11 +120,18 @@ class CandidateCache:
         drawn = []
         for entry in entries:
             index = entry[2]
-            entry[2] += 1
+            if consume:
+                entry[2] += 1
             error = None if entry[3] is None else float(entry[3][index])
             drawn.append((entry[0][index], entry[1][index], error))
-        self.candidates_used += len(drawn)
+        if consume:
+            self.candidates_used += len(drawn)
         return drawn
+
+    def consume(self, kind: str, key: str, x: np.ndarray) -> None:
+        """Move past the head candidate of a batch that `draw_each(consume=False)` showed."""
+        self._batches[(kind, key, x.tobytes())][2] += 1
+        self.candidates_used += 1
 
     def _refill(
         self, models: list[Any], x: np.ndarray, generators: list[Any]

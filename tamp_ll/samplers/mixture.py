@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 from bisect import bisect_right
+from dataclasses import dataclass
 from itertools import accumulate
+from typing import Any
 
 import numpy as np
 
@@ -12,10 +14,33 @@ from tamp_ll.core.keys import generic_key, specialized_key
 from tamp_ll.core.structs import GroundOperator, State
 from tamp_ll.models.bank import GENERIC, SPECIALIZED, CheckpointError, ModelBank, ModelSpec
 from tamp_ll.samplers.base import LearnedSampler
-from tamp_ll.samplers.weighting import Candidate, GeometricWeighting, MixtureCall, Weighting
+from tamp_ll.samplers.weighting import (
+    MIXTURE_EPS,
+    Candidate,
+    GeometricWeighting,
+    MixtureCall,
+    Weighting,
+    uniform_error,
+)
 
 # An untrained specialized model (a type never seen): fixed 0.5 generic + 0.5 base.
 UNKNOWN_TYPE_GENERIC_WEIGHT = 0.5
+
+
+@dataclass
+class _OperatorPlan:
+    """What serves one ground operator during a problem."""
+
+    ground_op: GroundOperator
+    keys: dict[str, tuple[str, str]]  # component -> (table, key)
+    models: dict[str, Any]  # component -> model or None
+    has_specialized: bool
+    requests: list[tuple[str, str, Any]]  # (table, key, model) of the trained components
+    names: list[str]  # the base component, then the trained ones, in weight order
+    base: str
+    norm: np.ndarray | None
+    geometric: bool  # the paper's weighting: computed inline from batch-scored errors
+    base_inverse: float  # 1 / (sqrt(D) + eps)
 
 
 def choose_index(weights: list[float], rng: np.random.Generator) -> int:
@@ -47,13 +72,18 @@ class MixtureSampler(LearnedSampler):
         base_sampler: str = "auto",
         candidate_batch_size: int | None = None,
         training_scope: str | None = None,
+        reuse_unchosen: bool = False,
     ) -> None:
         self.weighting = weighting if weighting is not None else GeometricWeighting()
+        # The paper's mixture discards the components' candidates it did not choose. With
+        # reuse_unchosen they wait at the head of their batch for the next call at that state:
+        # about half the reverse passes, a different (measured) mixture.
+        self.reuse_unchosen = bool(reuse_unchosen)
         pooled = (SPECIALIZED, GENERIC)
         self.specs = tuple(ModelSpec(s.pooling, aux=self.weighting.aux) for s in pooled)
         self.last_weights: dict[str, float] = {}
-        # id(ground op) -> (the op, its table keys, its controller key); cleared per problem.
-        self._keys: dict[int, tuple[GroundOperator, dict[str, tuple[str, str]], str]] = {}
+        # id(ground op) -> what serves it (tables, models, norm); cleared per problem.
+        self._plans: dict[int, _OperatorPlan] = {}
         super().__init__(
             domain, checkpoint, bank, base_sampler, candidate_batch_size, training_scope
         )
@@ -79,16 +109,14 @@ class MixtureSampler(LearnedSampler):
         self, state: State, ground_op: GroundOperator, rng: np.random.Generator
     ) -> tuple[np.ndarray, str, int]:
         """Params, the component that produced them and the samples spent."""
-        bank = self.require_bank()
-        keys, controller = self._table_keys(ground_op)
-        models = {name: bank.get(kind, key) for name, (kind, key) in keys.items()}
+        plan = self._plan(ground_op)
         x = self.state_features(state, ground_op)
-        base = self.base.source if hasattr(self.base, "source") else "base"
-        if models[SPECIALIZED.pooling] is None:
-            generic = models[GENERIC.pooling]
+        base = plan.base
+        if not plan.has_specialized:
+            generic = plan.models[GENERIC.pooling]
             if generic is not None and rng.random() < UNKNOWN_TYPE_GENERIC_WEIGHT:
                 self.last_weights = {GENERIC.pooling: UNKNOWN_TYPE_GENERIC_WEIGHT, base: 0.5}
-                kind, key = keys[GENERIC.pooling]
+                kind, key = plan.keys[GENERIC.pooling]
                 return self.cache.draw(kind, key, generic, x, rng)[0], GENERIC.pooling, 1
             self.last_weights = (
                 {GENERIC.pooling: 0.5, base: 0.5} if generic is not None else {base: 1.0}
@@ -96,43 +124,72 @@ class MixtureSampler(LearnedSampler):
             return self.base_draw(state, ground_op, rng)
         # One candidate per trained component; their batches refill in one joint pass, and
         # where the weighting can, every fresh candidate is scored there in one vectorized go.
-        trained = [name for name, model in models.items() if model is not None]
-        requests = [(*keys[name], models[name]) for name in trained]
-        norm = bank.norm_for(self.domain.name, controller + self.weighting.norm_suffix)
+        weighting, norm = self.weighting, plan.norm
 
         def scorer(params: np.ndarray, predicted: np.ndarray) -> np.ndarray | None:
-            return self.weighting.batch_errors(
-                self.domain, state, ground_op, params, predicted, norm
-            )
+            return weighting.batch_errors(self.domain, state, ground_op, params, predicted, norm)
 
-        drawn = self.cache.draw_each(requests, x, rng, scorer)
-        candidates = {name: Candidate(*triple) for name, triple in zip(trained, drawn, strict=True)}
-        call = MixtureCall(self.domain, state, ground_op, x, candidates, base, norm)
-        self.last_weights = weights = self.weighting.weights(call)
-        names = list(weights)
-        choice = names[choose_index([weights[n] for n in names], rng)]
+        drawn = self.cache.draw_each(plan.requests, x, rng, scorer, not self.reuse_unchosen)
+        names = plan.names  # the base first, then the trained components
+        if plan.geometric and all(error is not None for _, _, error in drawn):
+            # The geometric rule on the batch-scored errors, without building its inputs.
+            inverse = [plan.base_inverse] + [1.0 / (e + MIXTURE_EPS) for _, _, e in drawn]
+            total = sum(inverse)
+            shares = [v / total for v in inverse]
+            self.last_weights = dict(zip(names, shares, strict=True))
+        else:
+            candidates = {
+                name: Candidate(*triple) for name, triple in zip(names[1:], drawn, strict=True)
+            }
+            call = MixtureCall(self.domain, state, ground_op, x, candidates, base, norm)
+            weights = weighting.weights(call)
+            self.last_weights = weights
+            names = list(weights)
+            shares = [weights[n] for n in names]
+        choice = names[choose_index(shares, rng)]
         if choice == base:
             return self.base_draw(state, ground_op, rng)
-        return candidates[choice].params, choice, 1
+        position = plan.names.index(choice) - 1
+        if self.reuse_unchosen:
+            self.cache.consume(*plan.keys[choice], x)
+        return drawn[position][0], choice, 1
 
-    def _table_keys(self, ground_op: GroundOperator) -> tuple[dict[str, tuple[str, str]], str]:
-        """(component -> (table, key)) and the controller key of an operator, kept per problem."""
-        known = self._keys.get(id(ground_op))
-        if known is not None and known[0] is ground_op:
-            return known[1], known[2]
+    def _plan(self, ground_op: GroundOperator) -> _OperatorPlan:
+        """The tables, models and norm that serve an operator, kept for the problem."""
+        known = self._plans.get(id(ground_op))
+        if known is not None and known.ground_op is ground_op:
+            return known
+        bank = self.require_bank()
         spec_table, gen_table = self.specs
         controller = generic_key(self.domain, ground_op)
         keys = {
             SPECIALIZED.pooling: (spec_table.kind, specialized_key(self.domain, ground_op)),
             GENERIC.pooling: (gen_table.kind, controller),
         }
-        self._keys[id(ground_op)] = (ground_op, keys, controller)
-        return keys, controller
+        models = {name: bank.get(kind, key) for name, (kind, key) in keys.items()}
+        trained = [name for name, model in models.items() if model is not None]
+        norm = bank.norm_for(self.domain.name, controller + self.weighting.norm_suffix)
+        base = self.base.source if hasattr(self.base, "source") else "base"
+        geometric = type(self.weighting) is GeometricWeighting and norm is not None
+        plan = _OperatorPlan(
+            ground_op=ground_op,
+            keys=keys,
+            models=models,
+            has_specialized=models[SPECIALIZED.pooling] is not None,
+            requests=[(*keys[name], models[name]) for name in trained],
+            names=[base, *trained],
+            base=base,
+            norm=norm,
+            geometric=geometric,
+            base_inverse=(1.0 / (uniform_error(len(norm)) + MIXTURE_EPS) if geometric else 0.0),
+        )
+        self._plans[id(ground_op)] = plan
+        return plan
 
     def reset(self) -> None:
         """Drop cached candidates and operator keys (those of the previous problem)."""
         super().reset()
-        self._keys.clear()
+        self._plans.clear()
 
     def describe(self) -> dict[str, object]:
         """Method, models, base sampler and weighting, for logs."""

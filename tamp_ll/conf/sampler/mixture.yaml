@@ -7,3 +7,4 @@ checkpoint: null
 base_sampler: auto           # auto (hand-crafted where the domain has one, else uniform) | uniform | handcrafted
 candidate_batch_size: null   # null: model.candidate_batch_size of the bank
 training_scope: domain       # offline study: trained on the evaluated domain's data
+reuse_unchosen: false      # true: unchosen candidates wait for the next call (fewer reverse passes)
