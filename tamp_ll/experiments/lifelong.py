@@ -595,6 +595,7 @@ def write_outputs(run: Lifelong, state: StreamState) -> dict[str, Any]:
         state.train_s,
         state.planning_s,
     )
+    log.info("outputs in %s: lifelong.png, metrics.jsonl, cycles.jsonl, summary.json", ctx.run_dir)
     return summary
 
 

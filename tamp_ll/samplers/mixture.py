@@ -41,6 +41,7 @@ class _OperatorPlan:
     norm: np.ndarray | None
     geometric: bool  # the paper's weighting: computed inline from batch-scored errors
     base_inverse: float  # 1 / (sqrt(D) + eps)
+    candidates: int  # candidates each learned component proposes per call
 
 
 def choose_index(weights: list[float], rng: np.random.Generator) -> int:
@@ -79,6 +80,8 @@ class MixtureSampler(LearnedSampler):
         # reuse_unchosen they wait at the head of their batch for the next call at that state:
         # about half the reverse passes, a different (measured) mixture.
         self.reuse_unchosen = bool(reuse_unchosen)
+        if self.reuse_unchosen and getattr(self.weighting, "candidates_per_component", 1) > 1:
+            raise ValueError("reuse_unchosen and candidates_per_component > 1 do not combine")
         pooled = (SPECIALIZED, GENERIC)
         self.specs = tuple(ModelSpec(s.pooling, aux=self.weighting.aux) for s in pooled)
         self.last_weights: dict[str, float] = {}
@@ -130,6 +133,12 @@ class MixtureSampler(LearnedSampler):
             return weighting.batch_errors(self.domain, state, ground_op, params, predicted, norm)
 
         drawn = self.cache.draw_each(plan.requests, x, rng, scorer, not self.reuse_unchosen)
+        for _ in range(plan.candidates - 1):  # best of n: the lowest-error candidate stands
+            more = self.cache.draw_each(plan.requests, x, rng, scorer)
+            drawn = [
+                new if new[2] is not None and old[2] is not None and new[2] < old[2] else old
+                for old, new in zip(drawn, more, strict=True)
+            ]
         names = plan.names  # the base first, then the trained components
         if plan.geometric and all(error is not None for _, _, error in drawn):
             # The geometric rule on the batch-scored errors, without building its inputs.
@@ -182,6 +191,7 @@ class MixtureSampler(LearnedSampler):
             norm=norm,
             geometric=geometric,
             base_inverse=(1.0 / (uniform_error(len(norm)) + MIXTURE_EPS) if geometric else 0.0),
+            candidates=int(getattr(self.weighting, "candidates_per_component", 1)),
         )
         self._plans[id(ground_op)] = plan
         return plan

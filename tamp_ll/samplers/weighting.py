@@ -123,7 +123,20 @@ class Weighting(ABC):
 
 
 class GeometricWeighting(Weighting):
-    """The paper's rule: inverse normalized aux error; the base component's error is sqrt(D)."""
+    """The paper's rule: inverse normalized aux error; the base component's error is sqrt(D).
+
+    `candidates_per_component` > 1 is the authors' unreported option: each learned component
+    proposes that many candidates per call and the one with the lowest aux error stands for
+    it (its error is the component's); 1 is the paper's mixture.
+    """
+
+    def __init__(self, candidates_per_component: int = 1) -> None:
+        if not isinstance(candidates_per_component, int) or candidates_per_component < 1:
+            raise ValueError(
+                "sampler.weighting.candidates_per_component must be a positive integer, "
+                f"got {candidates_per_component!r}"
+            )
+        self.candidates_per_component = candidates_per_component
 
     def batch_errors(
         self,

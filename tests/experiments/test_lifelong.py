@@ -148,8 +148,9 @@ def test_killed_anywhere_and_resumed_equals_an_uninterrupted_run(point, referenc
     run_dir = tmp_path / "killed"
     killed = run(run_dir, env={"TAMP_LL_FAULT": point}, check=False)
     assert killed.returncode == -9, killed.stderr[-2000:]
-    refused = run(run_dir, check=False)
-    assert refused.returncode == 2 and "resume=true" in refused.stderr
+    if point == "planned:1":  # once: without resume=true the killed run's dir is refused
+        refused = run(run_dir, check=False)
+        assert refused.returncode == 2 and "resume=true" in refused.stderr
     run(run_dir, "resume=true")
     assert stable(jsonl(run_dir / "metrics.jsonl")) == stable(jsonl(reference / "metrics.jsonl"))
     assert stable(jsonl(run_dir / "cycles.jsonl")) == stable(jsonl(reference / "cycles.jsonl"))

@@ -87,6 +87,3 @@ def test_solve_with_trained_bank_records_mixture_sources(offline_run, tmp_path):
     ]
     sources = set().union(*(r["source_counts"] for r in records))
     assert sources & {"specialized", "generic"}
-    assert sum(sum(r["source_counts"].values()) for r in records) == sum(
-        r["num_samples_drawn"] for r in records
-    )

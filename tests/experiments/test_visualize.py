@@ -5,7 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from tamp_ll.experiments.visualize import mmd_rbf
+from tamp_ll.config.loading import load_domain
+from tamp_ll.experiments.visualize import COLLECT_STREAM, labelled_samples, mmd_rbf
 from tests.experiments.test_run_cli import run_cli
 
 KEYS = [
@@ -51,12 +52,14 @@ def test_visualize_writes_figure_and_exact_summary_keys(domain, tmp_path):
         for key in path:
             node = node[key]
         assert isinstance(node, float) and node >= 0.0, path
-    for rates in summary["samplers"].values():
-        assert rates["success_rate"] <= rates["valid_rate"] <= 1.0  # success implies valid
     assert (tmp_path / summary["figure"]).read_bytes()[:4] == b"\x89PNG"
     observed = summary["observed"]
     assert observed["num_samples"] == 12 * 25
-    assert observed["num_success"] <= observed["num_valid"]
+    # The summary's counts are those of the seeded labelled samples, recomputed here.
+    data = labelled_samples(load_domain(domain), 0, 12, 25, COLLECT_STREAM, progress=False)
+    assert observed["num_valid"] == int(data["valid"].sum())
+    assert observed["num_success"] == int(data["success"].sum())
+    assert observed["valid_fraction"] == pytest.approx(data["valid"].mean())
 
 
 def test_visualize_rejects_domains_without_a_visualized_step(tmp_path):

@@ -219,3 +219,37 @@ def test_planner_source_counts_add_up_with_a_trained_mixture():
         ]
         == "nsrt"
     )
+
+
+class SpreadModel:
+    """Candidates 0, 1, 2, ... whose predicted aux misses the param by 0.5, 0.4, 0.3, ..."""
+
+    def __init__(self) -> None:
+        self.calls = 0
+
+    def sample(self, xs, generator):
+        return np.linspace(0.1, 0.9, len(xs))[:, None]
+
+    def predict_aux(self, x, params):
+        misses = np.linspace(0.5, 0.0, len(params))[:, None]
+        return np.asarray(params) + misses
+
+
+def test_best_of_n_lets_the_lowest_error_candidate_stand_for_its_component():
+    domain, state, op = toy_call()
+    weighting = GeometricWeighting(candidates_per_component=3)
+    bank = fixed_bank(specialized=SpreadModel(), generic=SpreadModel())
+    sampler = MixtureSampler(domain, weighting=weighting, bank=bank, candidate_batch_size=6)
+    rng = np.random.default_rng(0)
+    params, source = sampler.sample(state, op, rng)
+    # The batch of 6 misses by 0.5, 0.4, ..., 0.0; a call takes 3 candidates of each component
+    # and the best of them (miss 0.3, error 0.3 with n = 1) stands: weights 1/0.3, 1/0.3, 1/1.
+    expected = (1 / 0.3) / (2 / 0.3 + 1.0)
+    assert sampler.last_weights["specialized"] == pytest.approx(expected, rel=1e-5)
+    assert sampler.last_weights["generic"] == pytest.approx(expected, rel=1e-5)
+    if source != "uniform":
+        assert params[0] == pytest.approx(np.linspace(0.1, 0.9, 6)[2])
+    sampler.sample(state, op, rng)  # the next three: misses 0.2, 0.1, 0.0
+    assert sampler.last_weights["specialized"] > 0.49
+    with pytest.raises(ValueError, match="candidates_per_component"):
+        GeometricWeighting(candidates_per_component=0)

@@ -8,3 +8,7 @@ defaults:
   - /lifelong: paper
   - override /sampler: mixture
 runner: tamp_ll.experiments.lifelong
+
+hydra:
+  run:
+    dir: outputs/lifelong/${hydra.runtime.choices.lifelong}/${now:%Y-%m-%d_%H-%M-%S}_${hydra.runtime.choices.sampler}_seed${seed}_${run_id:}
