@@ -8,6 +8,8 @@ tensors avoids a per-sample DataLoader, which doubles the step time on a CPU.
 from __future__ import annotations
 
 import logging
+import os
+import signal
 import warnings
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any, TypeVar
@@ -17,6 +19,7 @@ import torch
 from tamp_ll.models.config import TrainerSettings
 
 ModuleT = TypeVar("ModuleT", bound=torch.nn.Module)
+INTERRUPT_ENV = "TAMP_LL_INTERRUPT"  # test hook: `fit` sends this process SIGINT in a fit
 Tensors = tuple[torch.Tensor, ...]
 Batch = tuple[Tensors, ...]
 
@@ -131,6 +134,8 @@ def fit_module(
     """
     import lightning as L
 
+    if os.environ.get(INTERRUPT_ENV) == "fit":  # test hook: Ctrl-C while a model fits
+        os.kill(os.getpid(), signal.SIGINT)
     _quiet_lightning()
     settings = trainer or TrainerSettings()
     torch.manual_seed(seed)

@@ -72,3 +72,20 @@ def test_interrupt_keeps_partial_results_and_says_so_in_one_line(sig, tmp_path):
     assert summary["interrupted"] and summary["num_problems"] == len(done)
     assert json.loads((tmp_path / "run.json").read_text())["status"] == "interrupted"
     assert (tmp_path / "summary.json").stat().st_mode & 0o044 == 0o044  # group/other readable
+
+
+def test_ctrl_c_while_offline_fits_models_is_one_line_and_keeps_the_summary(tmp_path):
+    cmd = [
+        sys.executable, "-m", "tamp_ll.run", "experiment=offline", "progress=false",
+        "offline.num_train_problems=2", "offline.num_eval_problems=1", "model.epochs=500",
+        "aux_norm.num_problems=1", f"aux_norm.cache_dir={tmp_path / 'cache'}",
+        f"hydra.run.dir={tmp_path / 'run'}",
+    ]  # fmt: skip
+    env = {**__import__("os").environ, "TAMP_LL_INTERRUPT": "fit"}
+    proc = subprocess.run(cmd, cwd=REPO, env=env, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 130, proc.stderr[-2000:]
+    message = proc.stderr.strip().splitlines()
+    assert len(message) == 1 and message[0].startswith("interrupted while collecting and fitting")
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["interrupted"] and summary["samplers"] == {}
+    assert json.loads((tmp_path / "run" / "run.json").read_text())["status"] == "interrupted"
