@@ -106,6 +106,8 @@ def update_bank(
         for key in keys_with_data(new, spec, positives):
             controller_key = new.controller_of[key] if spec.pooling == "specialized" else key
             controller = controllers[controller_key]
+            if controller.dim == 0:
+                continue  # abstract-only operators (Open, Lock): no parameters to learn
             _register(bank, new, controller_key, controller, spec, key, positives)
             start = time.perf_counter()
             update = _update_nsrt if spec.family == "nsrt" else _update_diffusion

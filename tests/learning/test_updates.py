@@ -1,0 +1,33 @@
+"""Fitting the bank from data: which keys get models, and what a fit records."""
+
+import numpy as np
+
+from tamp_ll.core.structs import Controller
+from tamp_ll.learning.dataset import TransitionDataset
+from tamp_ll.learning.records import TransitionRecord
+from tamp_ll.learning.updates import update_bank
+from tamp_ll.models.bank import GENERIC, SPECIALIZED, ModelBank
+from tests.helpers.toy_bank import SMALL_MODEL
+
+LOCK = Controller("Lock", (), (), ())
+FILL = Controller("Fill", ("value",), (0.0,), (1.0,))
+
+
+def record(controller, key, phi_dim, success=True):
+    return TransitionRecord(
+        "toy", controller, key, np.zeros(2), np.full(phi_dim, 0.5), np.zeros(1), True, success,
+        feature_names=("a", "b"),
+    )  # fmt: skip
+
+
+def test_parameterless_controllers_get_no_model_and_positives_only_count():
+    data = TransitionDataset()
+    data.add([record("Lock", "Lock[door]", 0)] * 3)
+    data.add([record("Fill", "Fill[slot]", 1)] * 4 + [record("Fill", "Fill[slot]", 1, False)] * 2)
+    bank = ModelBank(SMALL_MODEL, aux_norm={"Fill": [0.4]})
+    reports = update_bank(
+        bank, data, None, [SPECIALIZED, GENERIC], {"Lock": LOCK, "Fill": FILL}, positives="success"
+    )
+    assert sorted(r.model for r in reports) == ["generic:Fill", "specialized:Fill[slot]"]
+    assert all(r.new_records == 4 and r.fresh for r in reports)
+    assert set(bank.schemas) == {"Fill"} and bank.get("specialized", "Lock[door]") is None
