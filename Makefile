@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 export WANDB_MODE ?= offline
 
 .PHONY: setup run solve test lint format check-install bench calibrate calibrate-household \
-	gallery gallery-household lifelong-small study-small clean
+	gallery gallery-household lifelong-small lifelong-household study-small clean
 
 setup: $(STAMP)
 
@@ -87,6 +87,15 @@ lifelong-small: setup
 	$(LIFELONG_SWEEP) sampler=generic,specialized,nsrt strategy=replay \
 		hydra.sweep.dir=$(LIFELONG_DIR)/single_models
 	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
+
+# The household lifelong results: mixture + replay against the hand-crafted samplers, 2 seeds.
+HOUSEHOLD_LIFELONG_DIR ?= multirun/lifelong_household
+lifelong-household: setup
+	rm -rf $(HOUSEHOLD_LIFELONG_DIR)
+	$(PY) -m tamp_ll.run -m experiment=lifelong lifelong=household seed=0,1 \
+		sampler=handcrafted,mixture progress=false hydra/launcher=joblib \
+		hydra.launcher.n_jobs=2 hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)
+	$(PY) -m tamp_ll.analysis.lifelong $(HOUSEHOLD_LIFELONG_DIR)
 
 # The offline study, small preset (and the weighting ablations), then their tables.
 STUDY_DIR ?= multirun/study_small

@@ -115,6 +115,7 @@ class BenchmarkConfig:
     train_batch_size: int = 512
     side_by_side_train_problems: int = 100  # K of the bank trained for the side-by-side run
     side_by_side_eval_problems: int = 20
+    side_by_side_repeats: int = 3  # timed runs per sampler, interleaved (the median counts)
     side_by_side_baseline: bool = True  # also the mixture with the 100-step torch sampler
 
 

@@ -44,7 +44,6 @@ from tamp_ll.experiments.common import (
     positive_int,
     summarize,
 )
-from tamp_ll.models.sampling import sampling_settings
 
 log = logging.getLogger(__name__)
 SECTIONS = ("uniform", "sampling", "training", "side_by_side")
@@ -77,6 +76,7 @@ def validate(cfg: DictConfig) -> None:
         "train_batch_size",
         "side_by_side_train_problems",
         "side_by_side_eval_problems",
+        "side_by_side_repeats",
     ):
         positive_int(cfg, f"benchmark.{key}")
     for key in ("batch_sizes", "sampling_steps"):
@@ -393,40 +393,66 @@ def side_by_side(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
     banks = offline.train_banks(study, members, samplers, ctx.seed, ctx.run_dir, summary)
     train_s = time.perf_counter() - t0
     bank = banks[members[0][0]]
-    runs: list[tuple[str, dict[str, Any]]] = [("uniform", {}), ("mixture", {})]
+    # (name, sampler config, sampling overrides, sampler overrides); timed `repeats` times,
+    # interleaved, so a slow minute of a shared machine hits every sampler alike.
+    runs: list[tuple[str, str, dict[str, Any], dict[str, Any]]] = [
+        ("uniform", "uniform", {}, {}),
+        ("mixture", "mixture", {}, {}),
+        ("mixture_reuse", "mixture", {}, {"reuse_unchosen": True}),
+    ]
+    results: dict[str, dict[str, Any]] = {}
+    times: dict[str, list[float]] = {name: [] for name, *_ in runs}
+    for repeat in range(int(bench["side_by_side_repeats"])):
+        for name, entry, _, node_overrides in runs:
+            stats = plan_side(
+                study, ctx, name, {**nodes[entry], **node_overrides},
+                bank if entry != "uniform" else None, write=repeat == 0,
+            )  # fmt: skip
+            times[name].append(stats["mean_time_per_problem_s"])
+            results.setdefault(name, stats)
     if bench["side_by_side_baseline"]:
-        # The sampler before few-step sampling: k = T ancestral steps through torch.
+        # The sampler before few-step sampling: k = T ancestral steps through torch (once).
         reference = {
             "sampling_steps": int(cfg.model.num_diffusion_steps),
             "sampling_eta": 1.0,
             "sampling_backend": "torch",
         }
-        runs.append(("mixture_reference", reference))
-    results = {}
-    for name, overrides in runs:
-        sampling = sampling_settings(container(cfg.model))
-        if overrides:
-            sampling = apply_sampling_settings(bank, {**container(cfg.model), **overrides})
-        entry = "uniform" if name == "uniform" else "mixture"
-        results[name] = plan_side(
-            study, ctx, name, nodes[entry], bank if entry != "uniform" else None
+        sampling = apply_sampling_settings(bank, {**container(cfg.model), **reference})
+        results["mixture_reference"] = plan_side(
+            study, ctx, "mixture_reference", nodes["mixture"], bank
         )
-        if entry != "uniform":
-            results[name]["sampling_settings"] = sampling
-            results[name]["reverse_steps"] = bank.config.reverse_steps
-    uniform = results["uniform"]["mean_time_per_problem_s"]
+        results["mixture_reference"]["sampling_settings"] = sampling
+        times["mixture_reference"] = [results["mixture_reference"]["mean_time_per_problem_s"]]
+        apply_sampling_settings(bank, container(cfg.model))
+    for name, stats in results.items():
+        stats["time_per_problem_s_repeats"] = times[name]
+        stats["median_time_per_problem_s"] = float(np.median(times[name]))
+        if name != "uniform":
+            stats["reverse_steps"] = bank.config.reverse_steps
+    uniform = results["uniform"]["median_time_per_problem_s"]
     return {
         "train_problems": int(bench["side_by_side_train_problems"]),
         "eval_problems": int(bench["side_by_side_eval_problems"]),
+        "repeats": int(bench["side_by_side_repeats"]),
         "train": summary.get("train", {}),
         "train_s": train_s,
         "samplers": results,
-        "time_ratio_mixture_over_uniform": results["mixture"]["mean_time_per_problem_s"] / uniform,
+        "time_ratio_mixture_over_uniform": results["mixture"]["median_time_per_problem_s"]
+        / uniform,
+        "time_ratio_mixture_reuse_over_uniform": results["mixture_reuse"][
+            "median_time_per_problem_s"
+        ]
+        / uniform,
     }
 
 
 def plan_side(
-    study: DictConfig, ctx: RunContext, name: str, node: dict[str, Any], bank: Any
+    study: DictConfig,
+    ctx: RunContext,
+    name: str,
+    node: dict[str, Any],
+    bank: Any,
+    write: bool = True,
 ) -> dict[str, Any]:
     """One sampler on the evaluation problems: summary, draw costs, candidate-cache counts."""
     from tamp_ll.experiments.common import MetricsWriter
@@ -440,15 +466,14 @@ def plan_side(
         bank_state=bank.state() if bank is not None else None,
         torch_threads=study.torch_threads,
     )
-    with MetricsWriter(
-        ctx.run_dir / f"metrics_{name}.jsonl", {**ctx.identity, "sampler": name}
-    ) as out:
+    path = ctx.run_dir / f"metrics_{name}.jsonl"
+    with MetricsWriter(path, {**ctx.identity, "sampler": name}) as out:
         outcomes = plan_indices(
             recipe,
             ctx.seed,
             EVAL_STREAM,
             range(int(study.offline.num_eval_problems)),
-            on_outcome=lambda outcome: out.write(outcome.record),
+            on_outcome=(lambda outcome: out.write(outcome.record)) if write else None,
         )
     records = [o.record for o in outcomes]
     stats = summarize(records, sum(r["timings"]["total_s"] for r in records))
@@ -529,8 +554,8 @@ def benchmark_table(result: dict[str, Any]) -> str:
         s = result["side_by_side"]
         lines += [
             f"| books, K={s['train_problems']}, {s['eval_problems']} problems | solved | "
-            "samples / attempted | time / problem (s) | us per draw | of which reverse "
-            "passes | candidates used / drawn |",
+            f"samples / attempted | time / problem (s), median of {s['repeats']} | us per "
+            "draw | of which reverse passes | candidates used / drawn |",
             "|---|---:|---:|---:|---:|---:|---:|",
         ]
         for name, r in s["samplers"].items():
@@ -545,10 +570,11 @@ def benchmark_table(result: dict[str, Any]) -> str:
             lines.append(
                 f"| {label} | {r['num_solved']}/{r['num_problems']} | "
                 f"{fmt(r['mean_samples_per_attempted'], 0)} | "
-                f"{fmt(r['mean_time_per_problem_s'], 3)} | {fmt(r['us_per_draw'])} | "
+                f"{fmt(r['median_time_per_problem_s'], 3)} | {fmt(r['us_per_draw'])} | "
                 f"{passes} | {used} |"
             )
         lines.append(
-            f"\nmixture / uniform time per problem: {s['time_ratio_mixture_over_uniform']:.2f}"
+            f"\nmixture / uniform time per problem: {s['time_ratio_mixture_over_uniform']:.2f}; "
+            f"mixture_reuse / uniform: {s['time_ratio_mixture_reuse_over_uniform']:.2f}"
         )
     return "\n".join(lines).rstrip()

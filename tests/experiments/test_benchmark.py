@@ -22,6 +22,7 @@ TINY = [
     "aux_norm.num_problems=2",
     "aux_norm.states_per_problem=10",
     "planner.max_samples_total=600",
+    "benchmark.side_by_side_repeats=2",
 ]
 
 
@@ -51,10 +52,11 @@ def test_benchmark_writes_every_section(benchmark_run):
     assert training["batch_size"] == 8 and training["steps"] >= 2
     assert set(training["plain_loop_ms"]) == {"forward", "backward", "optimizer", "total"}
     side = result["side_by_side"]
-    assert set(side["samplers"]) == {"uniform", "mixture", "mixture_reference"}
+    assert set(side["samplers"]) == {"uniform", "mixture", "mixture_reuse", "mixture_reference"}
+    assert len(side["samplers"]["mixture"]["time_per_problem_s_repeats"]) == 2
     assert side["samplers"]["mixture_reference"]["sampling_settings"]["sampling_steps"] == 4
     assert side["train"]["books"]["num_solved"] == 2
-    for name in side["samplers"]:
+    for name in side["samplers"]:  # written once, whatever the repeats
         records = (run_dir / f"metrics_{name}.jsonl").read_text().splitlines()
         assert len(records) == 1
     assert (run_dir / "bank.pt").exists()
