@@ -74,36 +74,45 @@ gallery: setup
 gallery-household: setup
 	$(PY) -m tamp_ll.analysis.gallery --household --out docs/household
 
-# The lifelong results of the README: the `small` preset, 3 seeds, seven methods.
+# The lifelong results of the README: the `small` preset, seven methods; the uniform baseline
+# and the mixture with replay / finetune on 3 seeds, the other four methods on LIFELONG_SEEDS_SHORT.
 LIFELONG_DIR ?= multirun/lifelong_small
-LIFELONG_SWEEP = $(PY) -m tamp_ll.run -m experiment=lifelong lifelong=small seed=0,1,2 \
+LIFELONG_SEEDS ?= 0,1,2
+LIFELONG_SEEDS_SHORT ?= 0
+LIFELONG_SWEEP = $(PY) -m tamp_ll.run -m experiment=lifelong lifelong=small \
 	progress=false hydra/launcher=joblib hydra.launcher.n_jobs=2
 lifelong-small: setup
 	rm -rf $(LIFELONG_DIR)
-	$(LIFELONG_SWEEP) sampler=uniform hydra.sweep.dir=$(LIFELONG_DIR)/uniform
-	$(LIFELONG_SWEEP) sampler=mixture strategy=replay,finetune lifelong.forgetting_eval=true \
-		hydra.sweep.dir=$(LIFELONG_DIR)/mixture_forgetting
-	$(LIFELONG_SWEEP) sampler=mixture strategy=retrain hydra.sweep.dir=$(LIFELONG_DIR)/mixture_retrain
-	$(LIFELONG_SWEEP) sampler=generic,specialized,nsrt strategy=replay \
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=uniform hydra.sweep.dir=$(LIFELONG_DIR)/uniform
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay,finetune \
+		lifelong.forgetting_eval=true hydra.sweep.dir=$(LIFELONG_DIR)/mixture_forgetting
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS_SHORT) sampler=mixture strategy=retrain \
+		hydra.sweep.dir=$(LIFELONG_DIR)/mixture_retrain
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS_SHORT) sampler=generic,specialized,nsrt strategy=replay \
 		hydra.sweep.dir=$(LIFELONG_DIR)/single_models
 	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
 
-# The household lifelong results: mixture + replay against the hand-crafted samplers, 2 seeds.
+# The household lifelong results: mixture + replay against the hand-crafted samplers.
 HOUSEHOLD_LIFELONG_DIR ?= multirun/lifelong_household
+HOUSEHOLD_SEEDS ?= 0
 lifelong-household: setup
 	rm -rf $(HOUSEHOLD_LIFELONG_DIR)
-	$(PY) -m tamp_ll.run -m experiment=lifelong lifelong=household seed=0,1 \
+	$(PY) -m tamp_ll.run -m experiment=lifelong lifelong=household seed=$(HOUSEHOLD_SEEDS) \
 		sampler=handcrafted,mixture progress=false hydra/launcher=joblib \
 		hydra.launcher.n_jobs=2 hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)
 	$(PY) -m tamp_ll.analysis.lifelong $(HOUSEHOLD_LIFELONG_DIR)
 
 # The offline study, small preset (and the weighting ablations), then their tables.
+# STUDY_SEEDS=0,1,2 gives the preset's 3 trials (about 3x the time).
 STUDY_DIR ?= multirun/study_small
+STUDY_SEEDS ?= 0
 study-small: setup
 	rm -rf $(STUDY_DIR) $(STUDY_DIR)_ablations
-	$(PY) -m tamp_ll.run -m experiment=offline study=small hydra.sweep.dir=$(STUDY_DIR)
+	$(PY) -m tamp_ll.run -m experiment=offline study=small seed=$(STUDY_SEEDS) \
+		hydra.sweep.dir=$(STUDY_DIR)
 	$(PY) -m tamp_ll.analysis.offline_study $(STUDY_DIR)
-	$(PY) -m tamp_ll.run -m experiment=offline study=ablations hydra.sweep.dir=$(STUDY_DIR)_ablations
+	$(PY) -m tamp_ll.run -m experiment=offline study=ablations seed=$(STUDY_SEEDS) \
+		hydra.sweep.dir=$(STUDY_DIR)_ablations
 	$(PY) -m tamp_ll.analysis.offline_study $(STUDY_DIR)_ablations
 
 clean:

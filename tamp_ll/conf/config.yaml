@@ -1,6 +1,6 @@
 # Primary config. Pick groups on the command line, e.g.
 #   python -m tamp_ll.run experiment=solve domain=books sampler=uniform num_problems=20 seed=0
-# Typed schema and defaults: tamp_ll/experiments/settings.py (planner, model, nsrt, trainer
+# Typed schema and defaults: tamp_ll/config/schema.py (planner, model, nsrt, trainer
 # and each experiment's section are dataclasses there); `--cfg job` prints the whole config.
 defaults:
   - run_schema

@@ -58,7 +58,7 @@ class OfflineConfig:
     include_failures: bool = True  # keep failed samples (the NSRT classifier's negatives)
     max_other_records: int | None = None  # per problem, kept non-plan samples (null: all)
     bank_checkpoint: str | None = None  # evaluate an existing bank.pt instead of fitting
-    workers: int = 1  # processes planning the evaluation problems (joblib / loky)
+    workers: int = 1  # processes fitting the models and planning the evaluation (loky)
     cache_demonstrations: bool = True  # reuse collected data from outputs/cache
 
 
@@ -83,7 +83,7 @@ class LifelongConfig:
     domain_order: str = "shuffled"  # shuffled (by the seed) | fixed
     problems_per_domain: int = 500
     update_every: int = 50  # U
-    workers: int = 1  # processes planning one cycle's problems (joblib / loky)
+    workers: int = 1  # processes planning a cycle's problems and fitting its models (loky)
     partial_plan_positives: bool = True  # also learn from the longest partial plan
     max_other_records: int = 100  # per problem: kept non-positive samples (NSRT negatives)
     forgetting_eval: bool = False  # re-plan held-out problems of old domains after each block

@@ -282,8 +282,12 @@ def plan_problems(
     return records, images
 
 
-def summarize(records: Iterable[dict[str, Any]], wall_time_s: float) -> dict[str, Any]:
+def summarize(
+    records: Iterable[dict[str, Any]], wall_time_s: float | None = None
+) -> dict[str, Any]:
     """Aggregate per-problem records into the summary every experiment writes.
+
+    `wall_time_s` None: the records' summed planning time (problems planned back to back).
 
     The headline number, as in the paper, is `mean_samples_per_attempted`: samples per
     attempted problem with an unsolved problem charged B.
@@ -309,7 +313,7 @@ def summarize(records: Iterable[dict[str, Any]], wall_time_s: float) -> dict[str
         ),
         "total_samples": total,
         "total_samples_drawn": drawn,
-        "wall_time_s": wall_time_s,
+        "wall_time_s": planning_time if wall_time_s is None else wall_time_s,
         "planning_time_s": planning_time,
         "samples_per_second": drawn / planning_time if planning_time > 0 else None,
         "us_per_simulated_sample": (1e6 * time_totals["simulation_s"] / calls if calls else None),

@@ -5,8 +5,8 @@ problems of each as one block. Problems are planned in cycles of `update_every`;
 uses the samplers as they stood after the previous update, and after it every model whose
 key received new positives is updated by the configured strategy (`strategy=`). Problem i's
 task and planner generators come from (seed, i), so any prefix of a run is reproducible,
-and the problems of a cycle may be planned in parallel (`lifelong.workers`) with identical
-metrics.
+and the problems of a cycle may be planned, and an update's models fitted, in parallel
+(`lifelong.workers`) with identical metrics and models.
 
 After every problem and every update the run's state is saved atomically under
 `workspace/` (stream position, counters, the bank with its optimizer states); the records
@@ -468,6 +468,7 @@ def _update(
             positives=run.positives,
             trainer=trainer,
             salt=f"cycle{cycle}",
+            workers=int(run.cfg.lifelong.workers),
         )
         fault_point(f"trained:{cycle}")
     seconds = time.perf_counter() - started
@@ -520,7 +521,7 @@ def _forgetting(run: Lifelong, bank: ModelBank, state: StreamState, block: int) 
             range(int(run.cfg.lifelong.forgetting_problems)),
             workers=int(run.cfg.lifelong.workers),
         )
-        summary = summarize([o.record for o in outcomes], 0.0)
+        summary = summarize([o.record for o in outcomes])
         _append_jsonl(
             workspace.forgetting,
             {
@@ -555,7 +556,7 @@ def write_outputs(run: Lifelong, state: StreamState) -> dict[str, Any]:
     for name in stream.names:
         rows = [r for r in records if r["domain"] == name]
         if rows:
-            per_domain[name] = summarize(rows, 0.0)
+            per_domain[name] = summarize(rows)
     summary = {
         "experiment": "lifelong",
         "method": method_label(ctx.choices),
@@ -564,7 +565,7 @@ def write_outputs(run: Lifelong, state: StreamState) -> dict[str, Any]:
         "domain_order": [stream.names[i] for i in stream.order],
         "problems_per_domain": stream.problems_per_domain,
         "update_every": stream.update_every,
-        **summarize(records, 0.0),
+        **summarize(records, state.planning_s + state.train_s),
         "domains": per_domain,
         "total_train_s": state.train_s,
         "total_planning_s": state.planning_s,

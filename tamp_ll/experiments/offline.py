@@ -258,7 +258,14 @@ def train_banks(
         )
         t1 = time.perf_counter()
         updates = update_bank(
-            bank, data, None, per_domain, controllers, positives="success", trainer=trainer
+            bank,
+            data,
+            None,
+            per_domain,
+            controllers,
+            positives="success",
+            trainer=trainer,
+            workers=int(cfg.offline.workers),
         )
         banks[name] = bank
         train_info[name] = {
@@ -312,7 +319,14 @@ def _cross_domain_bank(cfg, members, banks, pooled, all_specs, controllers, seed
     t0 = time.perf_counter()
     generic = [s for s in all_specs if s.pooling == "generic"]
     updates = update_bank(
-        bank, pooled, None, generic, controllers, positives="success", trainer=trainer
+        bank,
+        pooled,
+        None,
+        generic,
+        controllers,
+        positives="success",
+        trainer=trainer,
+        workers=int(cfg.offline.workers),
     )
     for name, _ in members:
         for kind, key, model in banks[name].models():

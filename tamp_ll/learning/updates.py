@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
+from torch import nn
 
 from tamp_ll.core.structs import Controller
 from tamp_ll.learning.dataset import TransitionDataset
@@ -94,14 +96,16 @@ def update_bank(
     positives: str = "positive",
     trainer: TrainerSettings | None = None,
     salt: str = "",
+    workers: int = 1,
 ) -> list[ModelUpdate]:
     """Update (or create) every model of `specs` whose key has new positives.
 
     `controllers` maps controller keys to controllers (parameter boxes); `positives` is the
     record filter the samplers learn from (`positive` includes partial plans, `success` not);
-    `salt` varies the fit seeds between updates of a stream (empty for offline fits).
+    `salt` varies the fit seeds between updates of a stream (empty for offline fits);
+    `workers` > 1 fits the models in that many processes (the same models: fits are seeded).
     """
-    reports: list[ModelUpdate] = []
+    jobs: list[_FitJob] = []
     for spec in specs:
         for key in keys_with_data(new, spec, positives):
             controller_key = new.controller_of[key] if spec.pooling == "specialized" else key
@@ -110,14 +114,55 @@ def update_bank(
                 continue  # abstract-only operators (Open, Lock): no parameters to learn
             _register(bank, new, controller_key, controller, spec, key, positives)
             start = time.perf_counter()
-            update = _update_nsrt if spec.family == "nsrt" else _update_diffusion
-            report = update(
-                bank, spec, key, new, old, controller, strategy, positives, trainer, salt
-            )
-            reports.append(
-                ModelUpdate(**{**report.__dict__, "seconds": time.perf_counter() - start})
-            )
+            prepare = _prepare_nsrt if spec.family == "nsrt" else _prepare_diffusion
+            job = prepare(bank, spec, key, new, old, controller, strategy, positives, salt)
+            jobs.append(replace(job, prepare_s=time.perf_counter() - start))
+    reports = []
+    for job, (model, steps, fit_s) in zip(jobs, fit_jobs(jobs, trainer, workers), strict=True):
+        bank.put(job.kind, job.key, model)
+        bank.data_counts[f"{job.kind}:{job.key}"] = job.data_count
+        reports.append(replace(job.report, steps=steps, seconds=job.prepare_s + fit_s))
     return reports
+
+
+@dataclass(frozen=True)
+class _FitJob:
+    """One model's fit, prepared from the data in this process; it runs in any process."""
+
+    kind: str
+    key: str
+    model: nn.Module
+    fit_args: tuple[Any, ...]  # `model.fit(*fit_args, trainer)`
+    report: ModelUpdate  # steps and seconds are filled in after the fit
+    data_count: int
+    prepare_s: float = 0.0
+
+
+def _run_fit(
+    job: _FitJob, trainer: TrainerSettings | None, torch_threads: int
+) -> tuple[nn.Module, int, float]:
+    """(fitted model, gradient steps, seconds); seeded, so any process gives the same model."""
+    import torch
+
+    torch.set_num_threads(torch_threads)
+    start = time.perf_counter()
+    steps = job.model.fit(*job.fit_args, trainer)
+    return job.model, steps, time.perf_counter() - start
+
+
+def fit_jobs(
+    jobs: Sequence[_FitJob], trainer: TrainerSettings | None, workers: int = 1
+) -> list[tuple[nn.Module, int, float]]:
+    """Run the fits here (`workers` 1) or in that many loky processes, in job order."""
+    import torch
+
+    threads = torch.get_num_threads()
+    if workers <= 1 or len(jobs) <= 1:
+        return [_run_fit(job, trainer, threads) for job in jobs]
+    from joblib import Parallel, delayed
+
+    runner = Parallel(n_jobs=min(workers, len(jobs)), backend="loky")
+    return list(runner(delayed(_run_fit)(job, trainer, threads) for job in jobs))
 
 
 def _register(
@@ -184,7 +229,7 @@ def _num(rows: Arrays | None) -> int:
     return 0 if rows is None else len(rows["x"])
 
 
-def _update_diffusion(
+def _prepare_diffusion(
     bank: ModelBank,
     spec: ModelSpec,
     key: str,
@@ -193,9 +238,8 @@ def _update_diffusion(
     controller: Controller,
     strategy: UpdateStrategy,
     positives: str,
-    trainer: TrainerSettings | None,
     salt: str,
-) -> ModelUpdate:
+) -> _FitJob:
     kind, config = spec.kind, bank.config
     plan = _plan(bank, spec, key, new, old, strategy, positives)
     seed = _fit_seed(bank, kind, key, salt)
@@ -230,11 +274,13 @@ def _update_diffusion(
             tensors(plan.new), tensors(plan.old), config.batch_size, seed
         )
         epochs = strategy.epochs(config.epochs, config.replay_epochs)
-    steps = model.fit(datamodule, epochs, seed, trainer)
-    bank.put(kind, key, model)
-    bank.data_counts[f"{kind}:{key}"] = _num(plan.new) + _num(_select(old, spec, key, positives))
-    return ModelUpdate(
-        f"{kind}:{key}", plan.fresh, _num(plan.new), _num(plan.old), epochs, steps, 0.0
+    return _FitJob(
+        kind,
+        key,
+        model,
+        (datamodule, epochs, seed),
+        ModelUpdate(f"{kind}:{key}", plan.fresh, _num(plan.new), _num(plan.old), epochs, 0, 0.0),
+        _num(plan.new) + _num(_select(old, spec, key, positives)),
     )
 
 
@@ -251,7 +297,7 @@ def _negatives(
     return _rows(negatives, chosen)
 
 
-def _update_nsrt(
+def _prepare_nsrt(
     bank: ModelBank,
     spec: ModelSpec,
     key: str,
@@ -260,9 +306,8 @@ def _update_nsrt(
     controller: Controller,
     strategy: UpdateStrategy,
     positives: str,
-    trainer: TrainerSettings | None,
     salt: str,
-) -> ModelUpdate:
+) -> _FitJob:
     """Regressor on successes; classifier on successes vs (subsampled) failed samples."""
     kind, cfg = spec.kind, bank.nsrt
     plan = _plan(bank, spec, key, new, old, strategy, positives)
@@ -321,9 +366,11 @@ def _update_nsrt(
             strategy.epochs(cfg.classifier_epochs, cfg.replay_epochs),
         )
     pos_weight = num_neg / (_num(plan.new) + _num(plan.old))
-    steps = model.fit(regressor_data, classifier_data, epochs, seed, pos_weight, trainer)
-    bank.put(kind, key, model)
-    bank.data_counts[f"{kind}:{key}"] = _num(plan.new) + _num(_select(old, spec, key, positives))
-    return ModelUpdate(
-        f"{kind}:{key}", plan.fresh, _num(plan.new), _num(plan.old), epochs[0], steps, 0.0
+    return _FitJob(
+        kind,
+        key,
+        model,
+        (regressor_data, classifier_data, epochs, seed, pos_weight),
+        ModelUpdate(f"{kind}:{key}", plan.fresh, _num(plan.new), _num(plan.old), epochs[0], 0, 0.0),
+        _num(plan.new) + _num(_select(old, spec, key, positives)),
     )

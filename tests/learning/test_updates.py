@@ -31,3 +31,30 @@ def test_parameterless_controllers_get_no_model_and_positives_only_count():
     assert sorted(r.model for r in reports) == ["generic:Fill", "specialized:Fill[slot]"]
     assert all(r.new_records == 4 and r.fresh for r in reports)
     assert set(bank.schemas) == {"Fill"} and bank.get("specialized", "Lock[door]") is None
+
+
+def test_fits_in_two_processes_give_the_same_models_and_reports():
+    def fitted(workers):
+        data = TransitionDataset()
+        rng = np.random.default_rng(0)
+        for _ in range(12):
+            data.add([TransitionRecord(
+                "toy", "Fill", "Fill[slot]", rng.random(2), rng.random(1), rng.random(1),
+                True, True, feature_names=("a", "b"),
+            )])  # fmt: skip
+        bank = ModelBank(SMALL_MODEL, aux_norm={"Fill": [0.4]})
+        reports = update_bank(
+            bank, data, None, [SPECIALIZED, GENERIC], {"Fill": FILL}, positives="success",
+            workers=workers,
+        )  # fmt: skip
+        return bank, reports
+
+    (serial, serial_reports), (parallel, parallel_reports) = fitted(1), fitted(2)
+    assert [(r.model, r.steps, r.new_records) for r in serial_reports] == [
+        (r.model, r.steps, r.new_records) for r in parallel_reports
+    ]
+    assert all(r.steps > 0 for r in parallel_reports)
+    for (kind, key, a), (_, _, b) in zip(serial.models(), parallel.models(), strict=True):
+        for name, tensor in a.state_dict().items():
+            assert (tensor == b.state_dict()[name]).all(), f"{kind}:{key} {name}"
+    assert serial.data_counts == parallel.data_counts

@@ -1,7 +1,7 @@
 # @package _global_
 # Paper Figs. 2-3 on domain=push or domain=lshape: label uniform params of the visualized
 # step as valid / success, train one diffusion sampler on each set, compare on fresh problems.
-# Settings: VisualizeConfig in tamp_ll/experiments/settings.py.
+# Settings: VisualizeConfig in tamp_ll/config/schema.py.
 defaults:
   - override /domain: push
 runner: tamp_ll.experiments.visualize
