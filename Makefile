@@ -74,11 +74,14 @@ gallery: setup
 gallery-household: setup
 	$(PY) -m tamp_ll.analysis.gallery --household --out docs/household
 
-# The lifelong results of the README: the `small` preset, seven methods; the uniform baseline
-# and the mixture with replay / finetune on 3 seeds, the other four methods on LIFELONG_SEEDS_SHORT.
+# The lifelong results of the README: the `small` preset; uniform and the mixture with replay /
+# finetune on 3 seeds, mixture+retrain and the single-model methods on LIFELONG_SEEDS_SHORT.
+# LIFELONG_SINGLES=generic,specialized,nsrt adds the NSRT baseline (its rejection sampler
+# costs about 1.5 ms a sample here: roughly 45 minutes a run, not measured).
 LIFELONG_DIR ?= multirun/lifelong_small
 LIFELONG_SEEDS ?= 0,1,2
 LIFELONG_SEEDS_SHORT ?= 0
+LIFELONG_SINGLES ?= generic,specialized
 LIFELONG_SWEEP = $(PY) -m tamp_ll.run -m experiment=lifelong lifelong=small \
 	progress=false hydra/launcher=joblib hydra.launcher.n_jobs=2
 lifelong-small: setup
@@ -88,31 +91,34 @@ lifelong-small: setup
 		lifelong.forgetting_eval=true hydra.sweep.dir=$(LIFELONG_DIR)/mixture_forgetting
 	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS_SHORT) sampler=mixture strategy=retrain \
 		hydra.sweep.dir=$(LIFELONG_DIR)/mixture_retrain
-	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS_SHORT) sampler=generic,specialized,nsrt strategy=replay \
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS_SHORT) sampler=$(LIFELONG_SINGLES) strategy=replay \
 		hydra.sweep.dir=$(LIFELONG_DIR)/single_models
 	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
 
 # The household lifelong results: mixture + replay against the hand-crafted samplers.
 HOUSEHOLD_LIFELONG_DIR ?= multirun/lifelong_household
 HOUSEHOLD_SEEDS ?= 0
+HOUSEHOLD_SWEEP = $(PY) -m tamp_ll.run -m experiment=lifelong lifelong=household \
+	seed=$(HOUSEHOLD_SEEDS) progress=false
 lifelong-household: setup
 	rm -rf $(HOUSEHOLD_LIFELONG_DIR)
-	$(PY) -m tamp_ll.run -m experiment=lifelong lifelong=household seed=$(HOUSEHOLD_SEEDS) \
-		sampler=handcrafted,mixture progress=false hydra/launcher=joblib \
-		hydra.launcher.n_jobs=2 hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)
+	$(HOUSEHOLD_SWEEP) sampler=handcrafted hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/handcrafted
+	$(HOUSEHOLD_SWEEP) sampler=mixture strategy=replay hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/mixture
 	$(PY) -m tamp_ll.analysis.lifelong $(HOUSEHOLD_LIFELONG_DIR)
 
 # The offline study, small preset (and the weighting ablations), then their tables.
-# STUDY_SEEDS=0,1,2 gives the preset's 3 trials (about 3x the time).
+# STUDY_SEEDS=0,1,2 gives the preset's 3 trials (about 3x the time); the ablations run at
+# ABLATION_K (ABLATION_K=50,200 for the preset's both).
 STUDY_DIR ?= multirun/study_small
 STUDY_SEEDS ?= 0
+ABLATION_K ?= 50
 study-small: setup
 	rm -rf $(STUDY_DIR) $(STUDY_DIR)_ablations
 	$(PY) -m tamp_ll.run -m experiment=offline study=small seed=$(STUDY_SEEDS) \
 		hydra.sweep.dir=$(STUDY_DIR)
 	$(PY) -m tamp_ll.analysis.offline_study $(STUDY_DIR)
 	$(PY) -m tamp_ll.run -m experiment=offline study=ablations seed=$(STUDY_SEEDS) \
-		hydra.sweep.dir=$(STUDY_DIR)_ablations
+		offline.num_train_problems=$(ABLATION_K) hydra.sweep.dir=$(STUDY_DIR)_ablations
 	$(PY) -m tamp_ll.analysis.offline_study $(STUDY_DIR)_ablations
 
 clean:

@@ -153,28 +153,85 @@ def plot_methods(curves: dict[str, MethodCurves], path: Path, title: str = "") -
     plt.close(fig)
 
 
+def _mean_se(values: np.ndarray) -> tuple[float, float]:
+    se = values.std(ddof=1) / math.sqrt(len(values)) if len(values) > 1 else 0.0
+    return float(values.mean()), float(se)
+
+
 def markdown_table(curves: dict[str, MethodCurves]) -> str:
-    """Per method: solved at the baseline's total spend, total samples, total solved."""
+    """Per method: samples per attempted problem, solved at the baseline's and at the least
+    total spend (the same x for every method), total solved and total samples."""
     baseline = next((curves[b] for b in BASELINES if b in curves), None)
     budget = float(baseline.mean_x[-1]) if baseline is not None else None
+    least = min(float(c.mean_x[-1]) for c in curves.values())
     header = (
         "solved at the baseline's spend"
         if budget is None
         else (f"solved at {baseline.method}'s spend ({budget:,.0f} samples)")
     )
     lines = [
-        f"| method | seeds | {header} | total solved | total samples (mean ± s.e.) |",
-        "|---|---:|---:|---:|---:|",
+        f"| method | seeds | samples / attempted problem | {header} "
+        f"| solved at the least spend ({least:,.0f} samples) | total solved "
+        "| total samples (mean ± s.e.) |",
+        "|---|---:|---:|---:|---:|---:|---:|",
     ]
     for method, c in curves.items():
         totals = c.samples.sum(axis=1)
-        se = totals.std(ddof=1) / math.sqrt(len(totals)) if len(totals) > 1 else 0.0
+        per_problem, per_problem_se = _mean_se(totals / c.samples.shape[1])
+        total, total_se = _mean_se(totals)
+        solved, solved_se = _mean_se(c.solved.sum(axis=1))
         at = "-" if budget is None else f"{c.solved_at(budget):.1f}"
-        solved = c.solved.sum(axis=1)
-        solved_se = solved.std(ddof=1) / math.sqrt(len(solved)) if len(solved) > 1 else 0.0
         lines.append(
-            f"| {method} | {len(c.seeds)} | {at} | {solved.mean():.1f} ± {solved_se:.1f} | "
-            f"{totals.mean():,.0f} ± {se:,.0f} |"
+            f"| {method} | {len(c.seeds)} | {per_problem:,.0f} ± {per_problem_se:,.0f} | {at} "
+            f"| {c.solved_at(least):.1f} | {solved:.1f} ± {solved_se:.1f} "
+            f"| {total:,.0f} ± {total_se:,.0f} |"
+        )
+    return "\n".join(lines)
+
+
+def forgetting_rows(root: Path) -> dict[str, list[dict[str, float]]]:
+    """Per method, per seed: mean samples per problem on the old domains (every domain but the
+    last of the order) right after their block and at the end of the stream."""
+    rows: dict[str, list[dict[str, float]]] = defaultdict(list)
+    for summary_path in sorted(root.rglob("summary.json")):
+        summary = json.loads(summary_path.read_text())
+        forgetting = summary.get("forgetting")
+        if summary.get("experiment") != "lifelong" or not forgetting:
+            continue
+        old = [d for d in summary["domain_order"][:-1] if d in forgetting]
+        if not old:
+            continue
+        after = float(np.mean([forgetting[d]["after_learning"] for d in old]))
+        end = float(np.mean([forgetting[d]["at_end"] for d in old]))
+        rows[summary["method"]].append(
+            {
+                "seed": summary["seed"],
+                "after": after,
+                "end": end,
+                "change": end / after - 1.0,
+                "worst": max(
+                    forgetting[d]["at_end"] / forgetting[d]["after_learning"] - 1.0 for d in old
+                ),  # fmt: skip
+            }
+        )
+    return dict(sorted(rows.items()))
+
+
+def forgetting_markdown(rows: dict[str, list[dict[str, float]]]) -> str:
+    """Samples per problem on old domains after learning and at the end (mean ± s.e. over seeds)."""
+    lines = [
+        "| method | seeds | old domains: samples / problem right after their block "
+        "| at the end | change | worst domain's change (mean over seeds) |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for method, runs in rows.items():
+        after, after_se = _mean_se(np.array([r["after"] for r in runs]))
+        end, end_se = _mean_se(np.array([r["end"] for r in runs]))
+        change, change_se = _mean_se(np.array([r["change"] for r in runs]))
+        worst = float(np.mean([r["worst"] for r in runs]))
+        lines.append(
+            f"| {method} | {len(runs)} | {after:,.0f} ± {after_se:,.0f} "
+            f"| {end:,.0f} ± {end_se:,.0f} | {change:+.0%} ± {change_se:.0%} | {worst:+.0%} |"
         )
     return "\n".join(lines)
 
@@ -191,6 +248,10 @@ def main(argv: Sequence[str] | None = None) -> None:
     out = args.out or args.multirun_dir
     plot_methods(curves, out / "lifelong.png")
     table = markdown_table(curves)
+    forgetting = forgetting_rows(args.multirun_dir)
+    if forgetting:
+        table += "\n\nForgetting (`lifelong.forgetting_eval=true` runs):\n\n"
+        table += forgetting_markdown(forgetting)
     (out / "lifelong.md").write_text(table + "\n")
     print(table)
 

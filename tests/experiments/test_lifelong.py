@@ -195,6 +195,32 @@ def test_aggregating_hand_made_runs(tmp_path):
     assert mixture.solved_at(50.0) == pytest.approx(0.5)
     table = analysis.markdown_table(curves).splitlines()
     assert "uniform's spend (300 samples)" in table[0]
-    assert table[2] == "| mixture+replay | 2 | 1.5 | 1.5 ± 0.5 | 150 ± 50 |"
+    assert "least spend (150 samples)" in table[0]
+    # per attempted problem: 50, 100 -> 75 ± 25; at the least spend uniform has solved 0.75
+    assert table[2] == "| mixture+replay | 2 | 75 ± 25 | 1.5 | 1.5 | 1.5 ± 0.5 | 150 ± 50 |"
+    assert table[3] == "| uniform | 2 | 150 ± 50 | 1.5 | 0.8 | 1.5 ± 0.5 | 300 ± 100 |"
     analysis.main([str(tmp_path)])
     assert (tmp_path / "lifelong.png").exists() and (tmp_path / "lifelong.md").exists()
+
+
+def test_forgetting_is_aggregated_over_old_domains_and_seeds(tmp_path):
+    def fake(name, seed, after, end):
+        folder = tmp_path / name
+        folder.mkdir()
+        forgetting = {
+            d: {"after_learning": a, "at_end": e} for d, a, e in zip("abc", after, end, strict=True)
+        }
+        summary = {"experiment": "lifelong", "method": "mixture+finetune", "seed": seed,
+                   "domain_order": ["a", "b", "c"], "forgetting": forgetting}  # fmt: skip
+        (folder / "summary.json").write_text(json.dumps(summary))
+
+    # the last domain (c) is never old; seed 0: old mean 100 -> 150, seed 1: 200 -> 200
+    fake("s0", 0, [100, 100, 7], [100, 200, 9])
+    fake("s1", 1, [300, 100, 7], [150, 250, 9])
+    rows = analysis.forgetting_rows(tmp_path)["mixture+finetune"]
+    assert [(r["after"], r["end"], r["change"], r["worst"]) for r in rows] == [
+        (100.0, 150.0, 0.5, 1.0),
+        (200.0, 200.0, 0.0, 1.5),
+    ]
+    table = analysis.forgetting_markdown({"mixture+finetune": rows}).splitlines()
+    assert table[2] == "| mixture+finetune | 2 | 150 ± 50 | 175 ± 25 | +25% ± 25% | +125% |"
