@@ -108,12 +108,14 @@ class MethodCurves:
         return float(np.interp(budget, x, y))
 
 
-def read_runs(root: Path) -> dict[str, MethodCurves]:
-    """Every finished lifelong run under `root`, grouped by method (sampler+strategy)."""
+def read_runs(root: Path, seeds: Sequence[int] | None = None) -> dict[str, MethodCurves]:
+    """Every finished lifelong run under `root` (of `seeds`, if given), grouped by method."""
     groups: dict[str, list[tuple[int, list[dict[str, Any]], list[str]]]] = defaultdict(list)
     for summary_path in sorted(root.rglob("summary.json")):
         summary = json.loads(summary_path.read_text())
         if summary.get("experiment") != "lifelong":
+            continue
+        if seeds is not None and summary["seed"] not in seeds:
             continue
         records = _read_jsonl(summary_path.parent / "metrics.jsonl")
         groups[summary["method"]].append((summary["seed"], records, summary["domain_order"]))
@@ -189,7 +191,9 @@ def markdown_table(curves: dict[str, MethodCurves]) -> str:
     return "\n".join(lines)
 
 
-def forgetting_rows(root: Path) -> dict[str, list[dict[str, float]]]:
+def forgetting_rows(
+    root: Path, seeds: Sequence[int] | None = None
+) -> dict[str, list[dict[str, float]]]:
     """Per method, per seed: mean samples per problem on the old domains (every domain but the
     last of the order) right after their block and at the end of the stream."""
     rows: dict[str, list[dict[str, float]]] = defaultdict(list)
@@ -197,6 +201,8 @@ def forgetting_rows(root: Path) -> dict[str, list[dict[str, float]]]:
         summary = json.loads(summary_path.read_text())
         forgetting = summary.get("forgetting")
         if summary.get("experiment") != "lifelong" or not forgetting:
+            continue
+        if seeds is not None and summary["seed"] not in seeds:
             continue
         old = [d for d in summary["domain_order"][:-1] if d in forgetting]
         if not old:
@@ -241,14 +247,18 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("multirun_dir", type=Path)
     parser.add_argument("--out", type=Path, default=None, help="default: the multirun dir")
+    parser.add_argument(
+        "--seeds", type=str, default=None, help="comma-separated seeds to keep (default: all)"
+    )
     args = parser.parse_args(argv)
-    curves = read_runs(args.multirun_dir)
+    seeds = None if args.seeds is None else [int(s) for s in args.seeds.split(",")]
+    curves = read_runs(args.multirun_dir, seeds)
     if not curves:
         parser.exit(2, f"error: no finished lifelong run under {args.multirun_dir}\n")
     out = args.out or args.multirun_dir
     plot_methods(curves, out / "lifelong.png")
     table = markdown_table(curves)
-    forgetting = forgetting_rows(args.multirun_dir)
+    forgetting = forgetting_rows(args.multirun_dir, seeds)
     if forgetting:
         table += "\n\nForgetting (`lifelong.forgetting_eval=true` runs):\n\n"
         table += forgetting_markdown(forgetting)

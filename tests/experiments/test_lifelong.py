@@ -201,6 +201,8 @@ def test_aggregating_hand_made_runs(tmp_path):
     assert table[3] == "| uniform | 2 | 150 ± 50 | 1.5 | 0.8 | 1.5 ± 0.5 | 300 ± 100 |"
     analysis.main([str(tmp_path)])
     assert (tmp_path / "lifelong.png").exists() and (tmp_path / "lifelong.md").exists()
+    only_seed_1 = analysis.read_runs(tmp_path, seeds=[1])
+    assert only_seed_1["uniform"].seeds == (1,) and only_seed_1["mixture+replay"].seeds == (1,)
 
 
 def test_forgetting_is_aggregated_over_old_domains_and_seeds(tmp_path):
