@@ -95,7 +95,8 @@ lifelong-small: setup
 		hydra.sweep.dir=$(LIFELONG_DIR)/single_models
 	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
 
-# The household lifelong results: mixture + replay against the hand-crafted samplers.
+# The household lifelong results: mixture + replay against the hand-crafted samplers, with the
+# small preset's epochs (300 from scratch, 30 per replay update) to fit the 2-core budget.
 HOUSEHOLD_LIFELONG_DIR ?= multirun/lifelong_household
 HOUSEHOLD_SEEDS ?= 0
 HOUSEHOLD_SWEEP = $(PY) -m tamp_ll.run -m experiment=lifelong lifelong=household \
@@ -103,19 +104,26 @@ HOUSEHOLD_SWEEP = $(PY) -m tamp_ll.run -m experiment=lifelong lifelong=household
 lifelong-household: setup
 	rm -rf $(HOUSEHOLD_LIFELONG_DIR)
 	$(HOUSEHOLD_SWEEP) sampler=handcrafted hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/handcrafted
-	$(HOUSEHOLD_SWEEP) sampler=mixture strategy=replay hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/mixture
+	$(HOUSEHOLD_SWEEP) sampler=mixture strategy=replay model.epochs=300 model.replay_epochs=30 \
+		hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/mixture
 	$(PY) -m tamp_ll.analysis.lifelong $(HOUSEHOLD_LIFELONG_DIR)
 
 # The offline study, small preset (and the weighting ablations), then their tables.
-# STUDY_SEEDS=0,1,2 gives the preset's 3 trials (about 3x the time); the ablations run at
-# ABLATION_K (ABLATION_K=50,200 for the preset's both).
+# STUDY_SEEDS=0,1,2 gives the preset's 3 trials (about 3x the time). At K = 200 the NSRT
+# baseline is left out by default (its rejection sampler costs about 10 s a problem here);
+# STUDY_K200_SAMPLERS=[uniform,nsrt,...] puts it back. The ablations run at ABLATION_K
+# (ABLATION_K=50,200 for the preset's both).
 STUDY_DIR ?= multirun/study_small
 STUDY_SEEDS ?= 0
+STUDY_K200_SAMPLERS ?= [uniform,specialized,generic,mixture,cd_generic,cd_mixture]
 ABLATION_K ?= 50
 study-small: setup
 	rm -rf $(STUDY_DIR) $(STUDY_DIR)_ablations
 	$(PY) -m tamp_ll.run -m experiment=offline study=small seed=$(STUDY_SEEDS) \
-		hydra.sweep.dir=$(STUDY_DIR)
+		offline.num_train_problems=50 hydra.sweep.dir=$(STUDY_DIR)/k50
+	$(PY) -m tamp_ll.run -m experiment=offline study=small seed=$(STUDY_SEEDS) \
+		offline.num_train_problems=200 'offline.eval_samplers=$(STUDY_K200_SAMPLERS)' \
+		hydra.sweep.dir=$(STUDY_DIR)/k200
 	$(PY) -m tamp_ll.analysis.offline_study $(STUDY_DIR)
 	$(PY) -m tamp_ll.run -m experiment=offline study=ablations seed=$(STUDY_SEEDS) \
 		offline.num_train_problems=$(ABLATION_K) hydra.sweep.dir=$(STUDY_DIR)_ablations

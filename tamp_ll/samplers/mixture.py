@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from tamp_ll.core.interfaces import Domain
-from tamp_ll.core.keys import generic_key, specialized_key
+from tamp_ll.core.keys import controller_key, generic_key, specialized_key
 from tamp_ll.core.structs import GroundOperator, State
 from tamp_ll.models.bank import GENERIC, SPECIALIZED, CheckpointError, ModelBank, ModelSpec
 from tamp_ll.samplers.base import LearnedSampler
@@ -96,11 +96,16 @@ class MixtureSampler(LearnedSampler):
         return self.specs
 
     def check_bank(self, bank: ModelBank) -> None:
-        """Aux-error weightings need the bank's aux normalization (for their aux target)."""
+        """Aux-error weightings need the bank's aux normalization (for their aux target) of
+        every controller of this domain the bank has models for; a shared bank may also hold
+        controllers this domain does not use (household families)."""
         if self.weighting.needs_norm:
             suffix = self.weighting.norm_suffix
+            own = {controller_key(self.domain, c) for c in self.domain.controllers}
             missing = sorted(
-                k for k in bank.schemas if bank.norm_for(self.domain.name, k + suffix) is None
+                k
+                for k in bank.schemas
+                if k in own and bank.norm_for(self.domain.name, k + suffix) is None
             )
             if missing:
                 raise CheckpointError(

@@ -127,3 +127,17 @@ def test_mixture_needs_aux_norms(bank):
     with pytest.raises(CheckpointError, match="no aux normalization for Fill"):
         MixtureSampler(domain, bank=no_norm)
     DiffusionSampler(domain, "specialized", bank=no_norm)  # single models need none
+
+
+def test_a_shared_bank_needs_norms_only_for_the_domains_own_controllers(bank):
+    domain, fitted = bank
+    shared = ModelBank(SMALL_MODEL, aux_norm=dict(fitted.aux_norm))
+    for kind, key, model in fitted.models():
+        shared.put(kind, key, model)
+    # a controller of another domain of the stream (no norm for it in this domain)
+    other = ControllerSchema(("u",), (0.0,), (1.0,), ("x",), 1)
+    shared.schemas = {**fitted.schemas, "Elsewhere": other}
+    MixtureSampler(domain, bank=shared)
+    del shared.aux_norm["Fill"]
+    with pytest.raises(CheckpointError, match="no aux normalization for Fill;"):
+        MixtureSampler(domain, bank=shared)
