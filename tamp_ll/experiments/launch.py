@@ -11,6 +11,7 @@ from __future__ import annotations
 import importlib
 import logging
 import os
+import re
 import signal
 import sys
 import time
@@ -231,7 +232,8 @@ def preflight(line: CommandLine) -> Preflight:
             )
         except RunDirError as exc:
             raise ConfigError(str(exc)) from exc
-        return Preflight([*line.overrides, f"hydra.run.dir={job.run_dir}"], claim=held)
+        run_dir_override = f"hydra.run.dir={quote_override_value(str(job.run_dir))}"
+        return Preflight([*line.overrides, run_dir_override], claim=held)
     sweep_dir: Path | None = None
     for overrides in sweep_jobs(line):
         job = compose_job(line, overrides)
@@ -249,7 +251,8 @@ def preflight(line: CommandLine) -> Preflight:
             f"sweep dir {sweep_dir} is not empty: it holds an earlier sweep; choose another "
             "hydra.sweep.dir"
         )
-    return Preflight([*line.overrides, f"hydra.sweep.dir={sweep_dir}"], sweep_dir=sweep_dir)
+    sweep_override = f"hydra.sweep.dir={quote_override_value(str(sweep_dir))}"
+    return Preflight([*line.overrides, sweep_override], sweep_dir=sweep_dir)
 
 
 # ----- running ------------------------------------------------------------------------------
@@ -360,6 +363,16 @@ def sweep_report(sweep_dir: Path) -> tuple[int, list[str]]:
         if status.get("status") != "finished":
             bad.append(f"{job.name}: {status.get('status')} ({status.get('message', '')})")
     return len(jobs), bad
+
+
+_PLAIN_VALUE = re.compile(r"[\w/.\-+:~]*")
+
+
+def quote_override_value(value: str) -> str:
+    """A value as Hydra's override grammar reads it back verbatim (paths with `=` or `,`)."""
+    if _PLAIN_VALUE.fullmatch(value):
+        return value
+    return "'" + value.replace("'", "\\'") + "'"  # backslashes stay: only quotes are escaped
 
 
 def main(argv: Sequence[str] | None = None) -> None:

@@ -163,9 +163,18 @@ class ModelBank:
         return sum(len(t) for t in self.tables.values())
 
     def norm_for(self, domain_name: str, controller_key: str) -> np.ndarray | None:
-        """n_d of a controller as used in a domain (`<domain>|<key>`), else the shared one."""
+        """n_d of a controller as used in a domain (`<domain>|<key>`), else the shared one,
+        else the mean over the domains that have one: a domain whose tasks never used a shared
+        controller (a household family without Grasp) has no estimate of its own."""
         qualified = self.aux_norm.get(f"{domain_name}{NORM_DOMAIN_SEPARATOR}{controller_key}")
-        return qualified if qualified is not None else self.aux_norm.get(controller_key)
+        if qualified is not None:
+            return qualified
+        shared = self.aux_norm.get(controller_key)
+        if shared is not None:
+            return shared
+        suffix = f"{NORM_DOMAIN_SEPARATOR}{controller_key}"
+        others = [v for k, v in sorted(self.aux_norm.items()) if k.endswith(suffix)]
+        return np.mean(others, axis=0) if others else None
 
     def model_seed(self, kind: str, key: str) -> int:
         """The seed a new model of (kind, key) is initialized and fitted with."""

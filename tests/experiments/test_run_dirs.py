@@ -89,3 +89,13 @@ def test_ctrl_c_while_offline_fits_models_is_one_line_and_keeps_the_summary(tmp_
     summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert summary["interrupted"] and summary["samplers"] == {}
     assert json.loads((tmp_path / "run" / "run.json").read_text())["status"] == "interrupted"
+
+
+def test_a_run_dir_named_like_a_multirun_job_works(tmp_path):
+    # multirun job dirs hold `=` and `,`; the preflight hands the dir back to Hydra quoted
+    run_dir = tmp_path / "0_experiment=solve,seed=0"
+    proc = start("num_problems=1", "planner.max_samples_total=300", f"hydra.run.dir='{run_dir}'")
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0, err[-2000:]
+    assert json.loads((run_dir / "run.json").read_text())["status"] == "finished"
+    assert len(lines(run_dir / "metrics.jsonl")) == 1

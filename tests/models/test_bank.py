@@ -141,3 +141,9 @@ def test_a_shared_bank_needs_norms_only_for_the_domains_own_controllers(bank):
     del shared.aux_norm["Fill"]
     with pytest.raises(CheckpointError, match="no aux normalization for Fill;"):
         MixtureSampler(domain, bank=shared)
+    # a domain that never exercised a shared controller borrows the others' mean norm
+    shared.aux_norm.update({"a|Fill": np.array([0.2]), "b|Fill": np.array([0.6])})
+    np.testing.assert_allclose(shared.norm_for("toy", "Fill"), [0.4])
+    np.testing.assert_allclose(shared.norm_for("a", "Fill"), [0.2])
+    assert shared.norm_for("toy", "Fill#distance") is None
+    MixtureSampler(domain, bank=shared)
