@@ -176,6 +176,7 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     if not table:
         parser.exit(2, f"error: no finished offline run under {args.multirun_dir}\n")
     out = args.out or args.multirun_dir
+    out.mkdir(parents=True, exist_ok=True)
     text = markdown(table)
     (out / "table.md").write_text(text + "\n")
     plot(table, out / "samples_vs_K.png")
