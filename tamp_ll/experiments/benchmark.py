@@ -422,13 +422,14 @@ def side_by_side(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
             study, ctx, "mixture_reference", nodes["mixture"], bank
         )
         results["mixture_reference"]["sampling_settings"] = sampling
+        results["mixture_reference"]["reverse_steps"] = bank.config.reverse_steps
         times["mixture_reference"] = [results["mixture_reference"]["mean_time_per_problem_s"]]
         apply_sampling_settings(bank, container(cfg.model))
     for name, stats in results.items():
         stats["time_per_problem_s_repeats"] = times[name]
         stats["median_time_per_problem_s"] = float(np.median(times[name]))
         if name != "uniform":
-            stats["reverse_steps"] = bank.config.reverse_steps
+            stats.setdefault("reverse_steps", bank.config.reverse_steps)
     uniform = results["uniform"]["median_time_per_problem_s"]
     return {
         "train_problems": int(bench["side_by_side_train_problems"]),

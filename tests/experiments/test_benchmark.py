@@ -19,6 +19,7 @@ TINY = [
     "model.epochs=2",
     "model.hidden_dim=16",
     "model.num_diffusion_steps=4",
+    "model.sampling_steps=2",
     "aux_norm.num_problems=2",
     "aux_norm.states_per_problem=10",
     "planner.max_samples_total=600",
@@ -55,6 +56,9 @@ def test_benchmark_writes_every_section(benchmark_run):
     assert set(side["samplers"]) == {"uniform", "mixture", "mixture_reuse", "mixture_reference"}
     assert len(side["samplers"]["mixture"]["time_per_problem_s_repeats"]) == 2
     assert side["samplers"]["mixture_reference"]["sampling_settings"]["sampling_steps"] == 4
+    # each row reports the k it ran with: the run's 2, the reference's T = 4
+    assert side["samplers"]["mixture"]["reverse_steps"] == 2
+    assert side["samplers"]["mixture_reference"]["reverse_steps"] == 4
     assert side["train"]["books"]["num_solved"] == 2
     for name in side["samplers"]:  # written once, whatever the repeats
         records = (run_dir / f"metrics_{name}.jsonl").read_text().splitlines()
