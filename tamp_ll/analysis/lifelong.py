@@ -23,6 +23,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from tamp_ll.analysis.stats import mean_se  # noqa: E402
+
 METHOD_COLORS = {
     "uniform": "tab:gray",
     "handcrafted": "tab:gray",
@@ -155,11 +157,6 @@ def plot_methods(curves: dict[str, MethodCurves], path: Path, title: str = "") -
     plt.close(fig)
 
 
-def _mean_se(values: np.ndarray) -> tuple[float, float]:
-    se = values.std(ddof=1) / math.sqrt(len(values)) if len(values) > 1 else 0.0
-    return float(values.mean()), float(se)
-
-
 def markdown_table(curves: dict[str, MethodCurves]) -> str:
     """Per method: samples per attempted problem, solved at the baseline's and at the least
     total spend (the same x for every method), total solved and total samples."""
@@ -179,9 +176,9 @@ def markdown_table(curves: dict[str, MethodCurves]) -> str:
     ]
     for method, c in curves.items():
         totals = c.samples.sum(axis=1)
-        per_problem, per_problem_se = _mean_se(totals / c.samples.shape[1])
-        total, total_se = _mean_se(totals)
-        solved, solved_se = _mean_se(c.solved.sum(axis=1))
+        per_problem, per_problem_se = mean_se(totals / c.samples.shape[1])
+        total, total_se = mean_se(totals)
+        solved, solved_se = mean_se(c.solved.sum(axis=1))
         at = "-" if budget is None else f"{c.solved_at(budget):.1f}"
         lines.append(
             f"| {method} | {len(c.seeds)} | {per_problem:,.0f} ± {per_problem_se:,.0f} | {at} "
@@ -231,9 +228,9 @@ def forgetting_markdown(rows: dict[str, list[dict[str, float]]]) -> str:
         "|---|---:|---:|---:|---:|---:|",
     ]
     for method, runs in rows.items():
-        after, after_se = _mean_se(np.array([r["after"] for r in runs]))
-        end, end_se = _mean_se(np.array([r["end"] for r in runs]))
-        change, change_se = _mean_se(np.array([r["change"] for r in runs]))
+        after, after_se = mean_se(np.array([r["after"] for r in runs]))
+        end, end_se = mean_se(np.array([r["end"] for r in runs]))
+        change, change_se = mean_se(np.array([r["change"] for r in runs]))
         worst = float(np.mean([r["worst"] for r in runs]))
         lines.append(
             f"| {method} | {len(runs)} | {after:,.0f} ± {after_se:,.0f} "

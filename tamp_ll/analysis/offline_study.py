@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -24,6 +23,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+from tamp_ll.analysis.stats import mean_se  # noqa: E402
 
 # Tables B.1 and B.2 of the paper: (samples per attempted problem, solved %) by K.
 PAPER = {
@@ -60,12 +61,6 @@ class Cell:
     per_solved_se: float | None
 
 
-def _mean_se(values: Sequence[float]) -> tuple[float, float]:
-    values = np.asarray(values, dtype=float)
-    se = float(values.std(ddof=1) / math.sqrt(len(values))) if len(values) > 1 else 0.0
-    return float(values.mean()), se
-
-
 def read_study(root: Path) -> dict[str, dict[int, Cell]]:
     """sampler -> K -> Cell, from every offline job's summary.json under `root`."""
     trials: dict[tuple[str, int], dict[int, tuple[float, float, float | None]]] = defaultdict(dict)
@@ -87,10 +82,10 @@ def read_study(root: Path) -> dict[str, dict[int, Cell]]:
     table: dict[str, dict[int, Cell]] = defaultdict(dict)
     for (sampler, k), by_seed in trials.items():
         rows = list(by_seed.values())
-        samples, samples_se = _mean_se([r[0] for r in rows])
-        solved, solved_se = _mean_se([r[1] for r in rows])
+        samples, samples_se = mean_se([r[0] for r in rows])
+        solved, solved_se = mean_se([r[1] for r in rows])
         per = [r[2] for r in rows if r[2] is not None]
-        per_solved, per_solved_se = _mean_se(per) if len(per) == len(rows) else (None, None)
+        per_solved, per_solved_se = mean_se(per) if len(per) == len(rows) else (None, None)
         table[sampler][k] = Cell(len(rows), samples, samples_se, solved, solved_se, per_solved,
                                  per_solved_se)  # fmt: skip
     rank = {name: i for i, name in enumerate(ORDER)}

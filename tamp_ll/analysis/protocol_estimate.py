@@ -77,11 +77,11 @@ def fit_step_cost(
 ) -> tuple[float, float, float]:
     """Least squares over the measured fits: s = per_fit + steps * (per_step + per_row * rows)."""
     features, seconds = [], []
+    measured = Protocol(batch_size=protocol.batch_size)  # rows per step depend on the batch only
     for cycle in cycles:
         for m in cycle["models"]:
             if m["steps"] <= 0:
                 continue
-            measured = Protocol(batch_size=protocol.batch_size)
             _, rows = steps_per_update(
                 strategy, bool(m["fresh"]), int(m["old_records"]), int(m["new_records"]), measured
             )
@@ -108,9 +108,6 @@ def estimate(run_dir: Path, protocol: Protocol) -> dict[str, Any]:
         protocol.problems_per_domain * float(np.mean(per_domain_time[d])) for d in order
     ) / max(protocol.workers, 1)
     # Records per problem of each (domain, model): a cycle's problems are all of one domain.
-    problems = defaultdict(int)
-    for r in records:
-        problems[r["domain"]] += 1
     rates: dict[str, dict[str, float]] = defaultdict(dict)
     for cycle in cycles:
         for m in cycle["models"]:
@@ -118,7 +115,7 @@ def estimate(run_dir: Path, protocol: Protocol) -> dict[str, Any]:
             domain_rates[m["model"]] = domain_rates.get(m["model"], 0.0) + m["new_records"]
     for domain, by_model in rates.items():
         for model in by_model:
-            by_model[model] /= problems[domain]
+            by_model[model] /= len(per_domain_time[domain])
     per_fit, per_step, per_row = fit_step_cost(cycles, strategy, protocol)
     seen: dict[str, float] = {}
     steps_total, train_s, updates = 0, 0.0, 0

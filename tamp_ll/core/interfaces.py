@@ -141,3 +141,19 @@ class Sampler(ABC):
     def describe(self) -> dict[str, Any]:
         """Small JSON-able description for logs."""
         return {"type": type(self).__name__}
+
+
+class CostedSampler(Sampler):
+    """A sampler whose primary method is `sample_with_cost`; `sample` drops the cost."""
+
+    @abstractmethod
+    def sample_with_cost(
+        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+    ) -> tuple[np.ndarray, str, int]:
+        """(params, source, samples spent)."""
+
+    def sample(
+        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+    ) -> tuple[np.ndarray, str]:
+        """(params, source) of `sample_with_cost`."""
+        return self.sample_with_cost(state, ground_op, rng)[:2]

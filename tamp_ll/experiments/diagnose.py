@@ -25,7 +25,7 @@ import numpy as np
 from omegaconf import DictConfig
 
 from tamp_ll.config.loading import ConfigError
-from tamp_ll.core.interfaces import Domain, Sampler
+from tamp_ll.core.interfaces import CostedSampler, Domain
 from tamp_ll.core.io import write_json_atomic
 from tamp_ll.core.keys import generic_key, specialized_key
 from tamp_ll.core.seeding import problem_rngs, seed_everything
@@ -92,7 +92,7 @@ class ControllerStats:
     lower_error_right: int = 0  # ... and the component with the lower error is that one
 
 
-class ProbingSampler(Sampler):
+class ProbingSampler(CostedSampler):
     """Passes every call to the mixture; first probes each component with its own generator."""
 
     def __init__(self, mixture: MixtureSampler, candidates: int, max_calls: int, seed: int) -> None:
@@ -104,12 +104,6 @@ class ProbingSampler(Sampler):
     def reset(self) -> None:
         """Reset the mixture (its candidate cache)."""
         self.mixture.reset()
-
-    def sample(
-        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
-    ) -> tuple[np.ndarray, str]:
-        """The mixture's proposal."""
-        return self.sample_with_cost(state, ground_op, rng)[:2]
 
     def sample_with_cost(
         self, state: State, ground_op: GroundOperator, rng: np.random.Generator

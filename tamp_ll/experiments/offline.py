@@ -257,16 +257,7 @@ def train_banks(
             },
         )
         t1 = time.perf_counter()
-        updates = update_bank(
-            bank,
-            data,
-            None,
-            per_domain,
-            controllers,
-            positives="success",
-            trainer=trainer,
-            workers=int(cfg.offline.workers),
-        )
+        updates = _fit_bank(cfg, bank, data, per_domain, controllers, trainer)
         banks[name] = bank
         train_info[name] = {
             **stats,
@@ -299,6 +290,20 @@ def train_banks(
     return banks
 
 
+def _fit_bank(cfg, bank, data, specs, controllers, trainer):  # noqa: ANN001, ANN202
+    """Offline fits: fresh models on the solved plans, over `offline.workers` processes."""
+    return update_bank(
+        bank,
+        data,
+        None,
+        specs,
+        controllers,
+        positives="success",
+        trainer=trainer,
+        workers=int(cfg.offline.workers),
+    )
+
+
 def _cross_domain_bank(cfg, members, banks, pooled, all_specs, controllers, seed, trainer, info):  # noqa: ANN001, ANN202
     """Generic models on every domain's data; the typed models borrowed from each domain."""
     suite = build_domain(cfg)
@@ -318,16 +323,7 @@ def _cross_domain_bank(cfg, members, banks, pooled, all_specs, controllers, seed
     )
     t0 = time.perf_counter()
     generic = [s for s in all_specs if s.pooling == "generic"]
-    updates = update_bank(
-        bank,
-        pooled,
-        None,
-        generic,
-        controllers,
-        positives="success",
-        trainer=trainer,
-        workers=int(cfg.offline.workers),
-    )
+    updates = _fit_bank(cfg, bank, pooled, generic, controllers, trainer)
     for name, _ in members:
         for kind, key, model in banks[name].models():
             if kind in {s.kind for s in all_specs if s.pooling == "specialized"}:

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from tamp_ll.core.interfaces import Domain, Sampler
+from tamp_ll.core.interfaces import CostedSampler, Domain, Sampler
 from tamp_ll.core.structs import GroundOperator, State
 from tamp_ll.models.bank import CheckpointError, ModelBank, ModelSpec
 from tamp_ll.samplers.handcrafted import HandcraftedDomain, HandcraftedSampler
@@ -158,7 +158,7 @@ class CandidateCache:
         return batches
 
 
-class LearnedSampler(Sampler):
+class LearnedSampler(CostedSampler):
     """Base of the methods that draw from a bank: checkpoint loading, fallback, cache."""
 
     training_scope = "domain"
@@ -252,12 +252,6 @@ class LearnedSampler(Sampler):
     ) -> tuple[np.ndarray, str, int]:
         """A draw of the base sampler (its internal tries counted)."""
         return self.base.sample_with_cost(state, ground_op, rng)
-
-    def sample(
-        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
-    ) -> tuple[np.ndarray, str]:
-        """Params and the component that produced them."""
-        return self.sample_with_cost(state, ground_op, rng)[:2]
 
     def describe(self) -> dict[str, Any]:
         """Method, models and base sampler, for logs."""

@@ -6,7 +6,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from tamp_ll.core.interfaces import Domain, Sampler
+from tamp_ll.core.interfaces import CostedSampler, Domain
 from tamp_ll.core.structs import GroundOperator, State
 
 HANDCRAFTED = "handcrafted"
@@ -23,7 +23,7 @@ class HandcraftedDomain(Protocol):
         ...
 
 
-class HandcraftedSampler(Sampler):
+class HandcraftedSampler(CostedSampler):
     """Delegates to the domain's hand-crafted distributions; reports their internal tries."""
 
     source = HANDCRAFTED
@@ -32,12 +32,6 @@ class HandcraftedSampler(Sampler):
         if not isinstance(domain, HandcraftedDomain):
             raise ValueError(f"domain {domain.name} has no hand-crafted sampler")
         self.domain = domain
-
-    def sample(
-        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
-    ) -> tuple[np.ndarray, str]:
-        """The domain's proposal."""
-        return self.sample_with_cost(state, ground_op, rng)[:2]
 
     def sample_with_cost(
         self, state: State, ground_op: GroundOperator, rng: np.random.Generator
