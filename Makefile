@@ -6,7 +6,8 @@ STAMP := $(VENV)/.installed
 export WANDB_MODE ?= offline
 
 .PHONY: setup run solve test lint format check-install bench calibrate calibrate-household \
-	gallery gallery-household lifelong-small lifelong-household study-small clean
+	gallery gallery-household lifelong-small lifelong-small-competence lifelong-household study-small clean \
+	results-collect results-status
 
 setup: $(STAMP)
 
@@ -30,6 +31,7 @@ test: setup
 lint: setup
 	$(VENV)/bin/ruff check tamp_ll tests
 	$(VENV)/bin/ruff format --check tamp_ll tests
+	$(VENV)/bin/mypy  # core, planning and models ([tool.mypy] in pyproject.toml)
 
 format: setup
 	$(VENV)/bin/ruff check --fix tamp_ll tests
@@ -53,14 +55,16 @@ bench: setup
 CALIBRATION_DIR ?= multirun/calibration
 calibrate: setup
 	rm -rf $(CALIBRATION_DIR)
-	$(PY) -m tamp_ll.run -m experiment=solve domain=books,cups,boxes,sticks,blocks \
+	$(PY) -m tamp_ll.run -m experiment=solve domain=$(PLANAR_MEMBERS) \
 		sampler=uniform num_problems=50 seed=0 progress=false \
 		hydra/launcher=joblib hydra.launcher.n_jobs=2 hydra.sweep.dir=$(CALIBRATION_DIR)
 	$(PY) -m tamp_ll.analysis.calibration $(CALIBRATION_DIR)
 
 # Hand-crafted-sampler calibration of the ten household families (docs/household.md).
 HOUSEHOLD_CALIBRATION_DIR ?= multirun/calibration_household
-HOUSEHOLD_FAMILIES := household/boxing_books_up_for_storage,household/collecting_aluminum_cans,household/locking_every_door,household/locking_every_window,household/organizing_file_cabinet,household/polishing_furniture,household/putting_leftovers_away,household/re_shelving_library_books,household/throwing_away_leftovers,household/unpacking_suitcase
+# The domain names live in tamp_ll/domains/registry.py (`=`: read when a recipe runs, after setup).
+PLANAR_MEMBERS = $(shell $(PY) -m tamp_ll.domains.registry planar)
+HOUSEHOLD_FAMILIES = $(shell $(PY) -m tamp_ll.domains.registry household)
 calibrate-household: setup
 	rm -rf $(HOUSEHOLD_CALIBRATION_DIR)
 	$(PY) -m tamp_ll.run -m experiment=solve domain=$(HOUSEHOLD_FAMILIES) \
@@ -95,7 +99,18 @@ lifelong-small: setup
 		hydra.sweep.dir=$(LIFELONG_DIR)/single_models
 	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
 
-# The household lifelong results: mixture + replay against the hand-crafted samplers, with the
+# The outcome-aware mixture (issue 16) beside those runs: competence on seeds 0-2, and its
+# variants (the plan outcome; combined with the geometric weights) on seed 0.
+lifelong-small-competence: setup
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay \
+		sampler/weighting=competence hydra.sweep.dir=$(LIFELONG_DIR)/mixture_competence
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS_SHORT) sampler=mixture strategy=replay \
+		sampler/weighting=competence_plan,competence_geometric \
+		hydra.sweep.dir=$(LIFELONG_DIR)/mixture_competence_variants
+	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
+
+# The household lifelong results: mixture + replay (geometric and competence weightings)
+# against the hand-crafted samplers, with the
 # small preset's epochs (300 from scratch, 30 per replay update) to fit the 2-core budget.
 HOUSEHOLD_LIFELONG_DIR ?= multirun/lifelong_household
 HOUSEHOLD_SEEDS ?= 0
@@ -106,6 +121,8 @@ lifelong-household: setup
 	$(HOUSEHOLD_SWEEP) sampler=handcrafted hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/handcrafted
 	$(HOUSEHOLD_SWEEP) sampler=mixture strategy=replay model.epochs=300 model.replay_epochs=30 \
 		hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/mixture
+	$(HOUSEHOLD_SWEEP) sampler=mixture strategy=replay sampler/weighting=competence \
+		model.epochs=300 model.replay_epochs=30 hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/mixture_competence
 	$(PY) -m tamp_ll.analysis.lifelong $(HOUSEHOLD_LIFELONG_DIR)
 
 # The offline study, small preset (and the weighting ablations), then their tables.
@@ -129,6 +146,20 @@ study-small: setup
 		offline.num_train_problems=$(ABLATION_K) hydra.sweep.dir=$(STUDY_DIR)_ablations
 	$(PY) -m tamp_ll.analysis.offline_study $(STUDY_DIR)_ablations
 
+# Results that accumulate (README, "Results that accumulate"): copy the small files of every
+# finished job under RESULTS_FROM into docs/results/$(STUDY)/<job>/, and list which planned
+# results of the study are done and which remain (plan: docs/results/$(STUDY)/expected.yaml).
+# e.g. make results-collect STUDY=lifelong_small RESULTS_FROM=multirun/lifelong_small
+STUDY ?= lifelong_small
+RESULTS_FROM ?= multirun/$(STUDY)
+results-collect: setup
+	$(PY) -m tamp_ll.analysis.results collect $(RESULTS_FROM) docs/results/$(STUDY)
+
+results-status: setup
+	$(PY) -m tamp_ll.analysis.results status docs/results/$(STUDY) $(wildcard $(RESULTS_FROM))
+
+# Keeps the tracked outputs/.gitkeep (the default run directories' parent).
 clean:
-	rm -rf $(VENV) outputs multirun wandb build .pytest_cache .ruff_cache
+	rm -rf $(VENV) multirun wandb build .pytest_cache .ruff_cache
+	find outputs -mindepth 1 -not -name .gitkeep -delete 2>/dev/null || true
 	find . -name __pycache__ -type d -prune -exec rm -rf {} +

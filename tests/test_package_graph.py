@@ -13,8 +13,8 @@ ALLOWED = {
     "models": {"core"},
     "samplers": {"core", "models"},
     "learning": {"core", "planning", "models", "samplers"},
-    "config": {"core", "planning", "models", "learning", "samplers"},
-    "analysis": {"core", "config", "domains"},
+    "config": {"core", "planning", "domains", "models", "learning", "samplers"},
+    "analysis": {"core", "config", "domains", "models"},
     "experiments": {
         "core",
         "planning",

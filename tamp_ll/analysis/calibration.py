@@ -13,27 +13,16 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-PLANAR_ORDER = ("books", "cups", "boxes", "sticks", "blocks")
-HOUSEHOLD_ORDER = (
-    "boxing_books_up_for_storage",
-    "collecting_aluminum_cans",
-    "locking_every_door",
-    "locking_every_window",
-    "organizing_file_cabinet",
-    "polishing_furniture",
-    "putting_leftovers_away",
-    "re_shelving_library_books",
-    "throwing_away_leftovers",
-    "unpacking_suitcase",
-)
+from tamp_ll.domains.registry import HOUSEHOLD_FAMILIES, PLANAR_MEMBERS
+
 # The bands the domains are calibrated into: planar with the uniform sampler
 # (docs/planar_suite.md), household with the hand-crafted one (docs/household.md). The
 # visualization domains (push, lshape) are small on purpose and get no band.
 PLANAR_BAND = ((0.70, 0.97), (200.0, 10_000.0))  # (solve rate, samples per solved problem)
 HOUSEHOLD_BAND = ((0.50, 0.95), (10.0, 1_000.0))
 BANDS = {
-    **dict.fromkeys((*PLANAR_ORDER, "suite_2d"), PLANAR_BAND),
-    **dict.fromkeys((*HOUSEHOLD_ORDER, "household_suite"), HOUSEHOLD_BAND),
+    **dict.fromkeys((*PLANAR_MEMBERS, "suite_2d"), PLANAR_BAND),
+    **dict.fromkeys((*HOUSEHOLD_FAMILIES, "household_suite"), HOUSEHOLD_BAND),
 }
 
 
@@ -78,7 +67,7 @@ def read_rows(root: Path) -> list[CalibrationRow]:
                 us_per_simulated_sample=summary.get("us_per_simulated_sample"),
             )
         )
-    rank = {name: i for i, name in enumerate((*PLANAR_ORDER, *HOUSEHOLD_ORDER))}
+    rank = {name: i for i, name in enumerate((*PLANAR_MEMBERS, *HOUSEHOLD_FAMILIES))}
     return sorted(rows, key=lambda r: (rank.get(r.domain, len(rank)), r.domain))
 
 
@@ -113,6 +102,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     if not rows:
         parser.exit(2, f"error: no summary.json under {args.run_dir}\n")
     print(markdown_table(rows))
+    print(f"table of {len(rows)} runs under {args.run_dir} (their summary.json); nothing written")
 
 
 if __name__ == "__main__":

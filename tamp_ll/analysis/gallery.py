@@ -13,11 +13,13 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from tamp_ll.config.loading import load_domain
+from tamp_ll.core.io import outputs_line
 from tamp_ll.core.seeding import problem_rngs
 from tamp_ll.domains.planar.render import render_planar
 from tamp_ll.domains.planar.world import PlanarDomain
+from tamp_ll.domains.registry import HOUSEHOLD_FAMILIES, PLANAR_MEMBERS, VISUALIZATION_DOMAINS
 
-GALLERY_DOMAINS = ("books", "cups", "boxes", "sticks", "blocks", "push", "lshape")
+GALLERY_DOMAINS = (*PLANAR_MEMBERS, *VISUALIZATION_DOMAINS)
 GALLERY_DPI = 90
 
 
@@ -38,10 +40,8 @@ def render_gallery(
 
 def render_household_gallery(out: Path, seed: int = 0) -> list[Path]:
     """Write `<out>/<family>.png` of problem 0 of each household family; returns the paths."""
-    from tamp_ll.domains.household.suite import FAMILIES
-
     paths = []
-    for name in FAMILIES:
+    for name in HOUSEHOLD_FAMILIES:
         domain = load_domain(f"household/{name}")
         task = domain.sample_task(problem_rngs(seed, 0)[0])
         path = out / f"{name}.png"
@@ -64,8 +64,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         paths = render_household_gallery(args.out, args.seed)
     else:
         paths = render_gallery(args.out, args.seed, args.domains, args.dpi)
-    for path in paths:
-        print(path)
+    print(outputs_line(args.out, [Path(p).name for p in paths]))
 
 
 if __name__ == "__main__":

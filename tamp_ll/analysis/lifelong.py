@@ -1,16 +1,18 @@
-"""Lifelong curves: one run's figure, and `python -m tamp_ll.analysis.lifelong <multirun dir>`.
+"""Lifelong curves: one run's figure, and `python -m tamp_ll.analysis.lifelong <dir>...`.
 
 The paper's Fig. 4: cumulative problems solved against cumulative samples (a failed problem
 counts B). Across seeds, both axes are cumulative sums of the seed-mean per problem, with a
 standard-error band on the solved count. The table gives, per method, the problems solved
-at the uniform run's total sample spend and the total samples.
+at the uniform run's total sample spend and the total samples. The dirs may be multirun
+dirs and `docs/results/<study>` folders alike (`analysis.results`: duplicates skipped,
+mixed configs under one method refused).
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import math
+import sys
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -20,26 +22,13 @@ from typing import Any
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from tamp_ll.analysis.stats import mean_se  # noqa: E402
-
-METHOD_COLORS = {
-    "uniform": "tab:gray",
-    "handcrafted": "tab:gray",
-    "mixture+replay": "tab:green",
-    "mixture+finetune": "tab:olive",
-    "mixture+retrain": "tab:cyan",
-    "specialized+replay": "tab:blue",
-    "generic+replay": "tab:orange",
-    "nsrt+replay": "tab:brown",
-}
-BASELINES = ("uniform", "handcrafted")
-
-
-def _read_jsonl(path: Path) -> list[dict[str, Any]]:
-    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+from tamp_ll.analysis.methods import BASELINES, method_color
+from tamp_ll.analysis.results import Discovery, discover, read_jsonl
+from tamp_ll.analysis.stats import mean_se
+from tamp_ll.core.io import outputs_line
 
 
 def boundaries(records: Sequence[dict[str, Any]]) -> list[tuple[int, str]]:
@@ -110,16 +99,26 @@ class MethodCurves:
         return float(np.interp(budget, x, y))
 
 
-def read_runs(root: Path, seeds: Sequence[int] | None = None) -> dict[str, MethodCurves]:
-    """Every finished lifelong run under `root` (of `seeds`, if given), grouped by method."""
+def _summaries(
+    source: Path | Sequence[Path] | Discovery, seeds: Sequence[int] | None
+) -> list[tuple[Path, dict[str, Any]]]:
+    """(job dir, summary) of every finished lifelong run (of `seeds`), one per method and seed."""
+    found = source if isinstance(source, Discovery) else discover(source, ("lifelong",))
+    return [
+        (r.job.path, r.job.summary)
+        for r in found.results
+        if r.job.experiment == "lifelong" and (seeds is None or r.seed in seeds)
+    ]
+
+
+def read_runs(
+    source: Path | Sequence[Path] | Discovery, seeds: Sequence[int] | None = None
+) -> dict[str, MethodCurves]:
+    """Every finished lifelong run under `source` (multirun dirs or study folders, see
+    `analysis.results`; of `seeds`, if given), grouped by method."""
     groups: dict[str, list[tuple[int, list[dict[str, Any]], list[str]]]] = defaultdict(list)
-    for summary_path in sorted(root.rglob("summary.json")):
-        summary = json.loads(summary_path.read_text())
-        if summary.get("experiment") != "lifelong":
-            continue
-        if seeds is not None and summary["seed"] not in seeds:
-            continue
-        records = _read_jsonl(summary_path.parent / "metrics.jsonl")
+    for folder, summary in _summaries(source, seeds):
+        records = read_jsonl(folder / "metrics.jsonl")
         groups[summary["method"]].append((summary["seed"], records, summary["domain_order"]))
     curves = {}
     for method, runs in sorted(groups.items()):
@@ -141,7 +140,7 @@ def plot_methods(curves: dict[str, MethodCurves], path: Path, title: str = "") -
     """Mean curves with standard-error bands, one per method."""
     fig, ax = plt.subplots(figsize=(6.5, 4.2), dpi=150)
     for method, c in curves.items():
-        color = METHOD_COLORS.get(method)
+        color = method_color(method)
         ax.plot(c.mean_x, c.mean_y, label=f"{method} (n={len(c.seeds)})", color=color, lw=1.4)
         ax.fill_between(c.mean_x, c.mean_y - c.stderr_y, c.mean_y + c.stderr_y, color=color,
                         alpha=0.2, lw=0)  # fmt: skip
@@ -189,17 +188,14 @@ def markdown_table(curves: dict[str, MethodCurves]) -> str:
 
 
 def forgetting_rows(
-    root: Path, seeds: Sequence[int] | None = None
+    source: Path | Sequence[Path] | Discovery, seeds: Sequence[int] | None = None
 ) -> dict[str, list[dict[str, float]]]:
     """Per method, per seed: mean samples per problem on the old domains (every domain but the
     last of the order) right after their block and at the end of the stream."""
     rows: dict[str, list[dict[str, float]]] = defaultdict(list)
-    for summary_path in sorted(root.rglob("summary.json")):
-        summary = json.loads(summary_path.read_text())
+    for _, summary in _summaries(source, seeds):
         forgetting = summary.get("forgetting")
-        if summary.get("experiment") != "lifelong" or not forgetting:
-            continue
-        if seeds is not None and summary["seed"] not in seeds:
+        if not forgetting:
             continue
         old = [d for d in summary["domain_order"][:-1] if d in forgetting]
         if not old:
@@ -240,27 +236,38 @@ def forgetting_markdown(rows: dict[str, list[dict[str, float]]]) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    """Write lifelong.png and lifelong.md into the multirun directory."""
+    """Write lifelong.png and lifelong.md into the first directory (or --out)."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("multirun_dir", type=Path)
-    parser.add_argument("--out", type=Path, default=None, help="default: the multirun dir")
+    parser.add_argument("dirs", type=Path, nargs="+", metavar="DIR",
+                        help="multirun dirs and docs/results/<study> folders")  # fmt: skip
+    parser.add_argument("--out", type=Path, default=None, help="default: the first DIR")
     parser.add_argument(
         "--seeds", type=str, default=None, help="comma-separated seeds to keep (default: all)"
     )
     args = parser.parse_args(argv)
     seeds = None if args.seeds is None else [int(s) for s in args.seeds.split(",")]
-    curves = read_runs(args.multirun_dir, seeds)
+    missing = [str(d) for d in args.dirs if not d.is_dir()]
+    if missing:
+        parser.exit(2, f"error: no such directory: {', '.join(missing)}\n")
+    try:
+        found = discover(args.dirs, ("lifelong",))
+        curves = read_runs(found, seeds)
+    except ValueError as exc:  # mixed configs under one method, runs of different lengths
+        parser.exit(2, f"error: {exc}\n")
     if not curves:
-        parser.exit(2, f"error: no finished lifelong run under {args.multirun_dir}\n")
-    out = args.out or args.multirun_dir
+        parser.exit(2, f"error: no finished lifelong run under {', '.join(map(str, args.dirs))}\n")
+    if found.note():
+        print(found.note(), file=sys.stderr)
+    out = args.out or args.dirs[0]
     plot_methods(curves, out / "lifelong.png")
     table = markdown_table(curves)
-    forgetting = forgetting_rows(args.multirun_dir, seeds)
+    forgetting = forgetting_rows(found, seeds)
     if forgetting:
         table += "\n\nForgetting (`lifelong.forgetting_eval=true` runs):\n\n"
         table += forgetting_markdown(forgetting)
     (out / "lifelong.md").write_text(table + "\n")
     print(table)
+    print(outputs_line(out, ("lifelong.png", "lifelong.md")))
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
-"""The offline K-problem study: `python -m tamp_ll.analysis.offline_study <multirun dir>`.
+"""The offline K-problem study: `python -m tamp_ll.analysis.offline_study <dir>...`.
 
-Reads every `experiment=offline` job under the directory (a Hydra multirun over
-`offline.num_train_problems` and `seed`, usually with `domain=suite_2d`) and writes
+Reads every finished `experiment=offline` job under the directories (Hydra multiruns over
+`offline.num_train_problems` and `seed`, usually with `domain=suite_2d`, or their collected
+`docs/results/<study>` folders: `analysis.results`) and writes
 `table.md` (rows = samplers, columns = K: samples per attempted problem with a failure
 charged B, ± s.e. / solved % ± s.e., the paper's Tables B.1-B.2 beside ours; then mean samples
 per solved problem) and `samples_vs_K.png`. The standard error follows the authors' analysis:
@@ -11,7 +12,7 @@ average over the domains within a trial, then the spread across trials.
 from __future__ import annotations
 
 import argparse
-import json
+import sys
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -21,10 +22,13 @@ from typing import Any
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from tamp_ll.analysis.stats import mean_se  # noqa: E402
+from tamp_ll.analysis.methods import method_color
+from tamp_ll.analysis.results import Discovery, discover
+from tamp_ll.analysis.stats import mean_se
+from tamp_ll.core.io import outputs_line
 
 # Tables B.1 and B.2 of the paper: (samples per attempted problem, solved %) by K.
 PAPER = {
@@ -37,15 +41,6 @@ PAPER = {
 }
 PAPER_UNIFORM = (3064, 92.8)  # any K
 ORDER = ("uniform", "nsrt", "specialized", "generic", "mixture", "cd_generic", "cd_mixture")
-COLORS = {
-    "uniform": "tab:gray",
-    "nsrt": "tab:brown",
-    "specialized": "tab:blue",
-    "generic": "tab:orange",
-    "mixture": "tab:green",
-    "cd_generic": "tab:red",
-    "cd_mixture": "tab:purple",
-}
 
 
 @dataclass(frozen=True)
@@ -61,24 +56,25 @@ class Cell:
     per_solved_se: float | None
 
 
-def read_study(root: Path) -> dict[str, dict[int, Cell]]:
-    """sampler -> K -> Cell, from every offline job's summary.json under `root`."""
+def read_study(source: Path | Sequence[Path] | Discovery) -> dict[str, dict[int, Cell]]:
+    """sampler -> K -> Cell, from every finished offline job under `source` (multirun dirs or
+    study folders, see `analysis.results`: one result per sampler, K and seed)."""
+    found = source if isinstance(source, Discovery) else discover(source, ("offline",))
     trials: dict[tuple[str, int], dict[int, tuple[float, float, float | None]]] = defaultdict(dict)
-    for path in sorted(root.rglob("summary.json")):
-        summary = json.loads(path.read_text())
-        if summary.get("experiment") != "offline" or summary.get("interrupted"):
-            continue
-        k, seed = int(summary["num_train_problems"]), int(summary["seed"])
-        for sampler, result in summary["samplers"].items():
-            domains = result.get("domains") or {summary["domain"]: result}
-            samples = [d["mean_samples_per_attempted"] for d in domains.values()]
-            solved = [100.0 * d["solve_rate"] for d in domains.values()]
-            per_solved = [d["mean_samples_per_solved"] for d in domains.values()]
-            mean_per_solved = (
-                float(np.mean(per_solved)) if all(v is not None for v in per_solved) else None
-            )
-            trials[(sampler, k)][seed] = (float(np.mean(samples)), float(np.mean(solved)),
-                                          mean_per_solved)  # fmt: skip
+    for r in found.results:
+        summary = r.job.summary
+        if summary["experiment"] != "offline":
+            continue  # a Discovery of other experiments too
+        k, result = int(summary["num_train_problems"]), summary["samplers"][r.name]
+        domains = result.get("domains") or {summary["domain"]: result}
+        samples = [d["mean_samples_per_attempted"] for d in domains.values()]
+        solved = [100.0 * d["solve_rate"] for d in domains.values()]
+        per_solved = [d["mean_samples_per_solved"] for d in domains.values()]
+        mean_per_solved = (
+            float(np.mean(per_solved)) if all(v is not None for v in per_solved) else None
+        )
+        trials[(r.name, k)][r.seed] = (float(np.mean(samples)), float(np.mean(solved)),
+                                       mean_per_solved)  # fmt: skip
     table: dict[str, dict[int, Cell]] = defaultdict(dict)
     for (sampler, k), by_seed in trials.items():
         rows = list(by_seed.values())
@@ -146,7 +142,7 @@ def plot(table: dict[str, dict[int, Cell]], path: Path) -> None:
         ks = sorted(cells)
         y = np.array([cells[k].samples for k in ks])
         se = np.array([cells[k].samples_se for k in ks])
-        color = COLORS.get(sampler.partition("@")[0]) if "@" not in sampler else None
+        color = None if "@" in sampler else method_color(sampler)
         style = "--" if "@" in sampler else "-"
         ax.plot(ks, y, style, marker="o", ms=3, label=sampler, color=color)
         ax.fill_between(ks, y - se, y + se, alpha=0.2, color=color, lw=0)
@@ -162,20 +158,31 @@ def plot(table: dict[str, dict[int, Cell]], path: Path) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
-    """Write table.md and samples_vs_K.png into the multirun directory (or --out)."""
+    """Write table.md and samples_vs_K.png into the first directory (or --out)."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("multirun_dir", type=Path)
-    parser.add_argument("--out", type=Path, default=None)
+    parser.add_argument("dirs", type=Path, nargs="+", metavar="DIR",
+                        help="multirun dirs and docs/results/<study> folders")  # fmt: skip
+    parser.add_argument("--out", type=Path, default=None, help="default: the first DIR")
     args = parser.parse_args(argv)
-    table = read_study(args.multirun_dir)
+    missing = [str(d) for d in args.dirs if not d.is_dir()]
+    if missing:
+        parser.exit(2, f"error: no such directory: {', '.join(missing)}\n")
+    try:
+        found = discover(args.dirs, ("offline",))
+    except ValueError as exc:  # mixed configs under one sampler and K
+        parser.exit(2, f"error: {exc}\n")
+    table = read_study(found)
     if not table:
-        parser.exit(2, f"error: no finished offline run under {args.multirun_dir}\n")
-    out = args.out or args.multirun_dir
+        parser.exit(2, f"error: no finished offline run under {', '.join(map(str, args.dirs))}\n")
+    if found.note():
+        print(found.note(), file=sys.stderr)
+    out = args.out or args.dirs[0]
     out.mkdir(parents=True, exist_ok=True)
     text = markdown(table)
     (out / "table.md").write_text(text + "\n")
     plot(table, out / "samples_vs_K.png")
     print(text)
+    print(outputs_line(out, ("table.md", "samples_vs_K.png")))
     return table
 
 

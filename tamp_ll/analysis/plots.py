@@ -8,15 +8,9 @@ from typing import Any
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
-SAMPLER_COLORS = {
-    "uniform": "tab:gray",
-    "nsrt": "tab:brown",
-    "specialized": "tab:blue",
-    "generic": "tab:orange",
-    "mixture": "tab:green",
-}
+from tamp_ll.analysis.methods import OTHER_COLOR, method_color
 
 
 def plot_sampler_comparison(
@@ -24,7 +18,7 @@ def plot_sampler_comparison(
 ) -> None:
     """Two panels: mean samples per solved problem and solve rate, one bar per sampler."""
     names = list(per_sampler)
-    colors = [SAMPLER_COLORS.get(n, "tab:purple") for n in names]
+    colors = [method_color(n) or OTHER_COLOR for n in names]
     samples = [per_sampler[n]["mean_samples_per_solved"] or 0.0 for n in names]
     rates = [100.0 * per_sampler[n]["solve_rate"] for n in names]
     fig, axes = plt.subplots(1, 2, figsize=(7.5, 3.0), dpi=150)

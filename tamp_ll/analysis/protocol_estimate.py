@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -29,6 +28,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from tamp_ll.models.batching import balanced_steps, batch_size_for, steps_per_epoch
 
 
 @dataclass(frozen=True)
@@ -46,18 +47,19 @@ class Protocol:
 def steps_per_update(
     strategy: str, fresh: bool, old: int, new: int, protocol: Protocol
 ) -> tuple[int, int]:
-    """(gradient steps, rows per step) of one model's update under a strategy."""
+    """(gradient steps, rows per step) of one model's update under a strategy, by the rules
+    the fitting loaders slice their batches with (`tamp_ll.models.batching`)."""
     bs = protocol.batch_size
     if fresh or strategy == "retrain":
         rows = old + new
-        return protocol.epochs * math.ceil(rows / bs), min(rows, bs)
+        return protocol.epochs * steps_per_epoch(rows, bs), batch_size_for(rows, bs)
     if strategy == "finetune":
-        return protocol.epochs * math.ceil(new / bs), min(new, bs)
-    # replay: the larger of old / new sets the steps per epoch; 1:1 minibatches
-    large, small = max(old, new), min(old, new)
-    if large <= bs:
-        return protocol.replay_epochs, old + new
-    return protocol.replay_epochs * math.ceil(large / bs), bs + math.ceil(bs * small / large)
+        return protocol.epochs * steps_per_epoch(new, bs), batch_size_for(new, bs)
+    if old == 0:  # replay without old data: the new data alone
+        return protocol.replay_epochs * steps_per_epoch(new, bs), batch_size_for(new, bs)
+    # replay: one minibatch of each set per step, 1:1 whatever their sizes
+    steps, rows = balanced_steps(old, new, bs)
+    return protocol.replay_epochs * steps, rows
 
 
 def makespan(seconds: Sequence[float], workers: int) -> float:
@@ -192,6 +194,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     if args.out is not None:
         args.out.write_text(json.dumps(result, indent=2) + "\n")
     print(markdown(result))
+    written = f"; numbers in {args.out}" if args.out is not None else ""
+    print(f"estimated from the lifelong run in {args.run_dir}{written}")
 
 
 if __name__ == "__main__":

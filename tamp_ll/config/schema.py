@@ -17,11 +17,10 @@ from typing import Any
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING
 
+from tamp_ll.domains.registry import PLANAR_MEMBERS
 from tamp_ll.learning.aux_norm import AuxNormSettings
 from tamp_ll.models.config import DiffusionConfig, NSRTConfig, TrainerSettings
 from tamp_ll.planning.sesame import PlannerConfig
-
-PLANAR_DOMAINS = ["books", "cups", "boxes", "sticks", "blocks"]
 
 
 def mutable_schema(cls: type, extra: list[tuple[str, Any, Any]] = ()) -> type:
@@ -79,7 +78,7 @@ class VisualizeConfig:
 class LifelongConfig:
     """`experiment=lifelong`: the stream of problems, updates every U problems."""
 
-    domains: list[str] = field(default_factory=lambda: list(PLANAR_DOMAINS))
+    domains: list[str] = field(default_factory=lambda: list(PLANAR_MEMBERS))
     domain_order: str = "shuffled"  # shuffled (by the seed) | fixed
     problems_per_domain: int = 500
     update_every: int = 50  # U
@@ -98,6 +97,14 @@ class DiagnoseConfig:
     num_problems: int = 20  # evaluation problems planned (the offline evaluation's stream)
     candidates: int = 5  # extra proposals drawn and simulated per component and call
     max_calls: int = 3000  # sampler calls probed (later calls are planned unprobed)
+
+
+@dataclass
+class VerifyConfig:
+    """`experiment=verify`: re-execute the solved plans of a run (docs/household.md)."""
+
+    run_dir: str | None = None  # a solve run's directory (it holds plans.jsonl)
+    drift_seconds: float = 2.0  # free simulation after the last step, for max_drift_m
 
 
 @dataclass
@@ -130,6 +137,7 @@ class RunConfig:
     progress: bool = True  # tqdm progress bars
     resume: bool = False  # continue the run in hydra.run.dir (experiment=lifelong)
     runner: str = MISSING  # the experiment module (set by the experiment config)
+    features: Any = MISSING  # conf/features/: the sampler feature group (name)
     domain: Any = MISSING
     sampler: Any = MISSING
     strategy: Any = MISSING
@@ -143,6 +151,7 @@ class RunConfig:
     visualize: VisualizeConfig | None = None
     lifelong: LifelongConfig | None = None
     diagnose: DiagnoseConfig | None = None
+    verify: VerifyConfig | None = None
     benchmark: BenchmarkConfig | None = None
 
 

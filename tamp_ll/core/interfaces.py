@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
+from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 from typing import Any
@@ -25,6 +26,19 @@ from tamp_ll.core.structs import (
 # One rendered plan step: the ground operator, the params used and the state it produced.
 PlanStep = tuple[GroundOperator, np.ndarray, State]
 
+# The `features` config group a domain computes its features with (conf/features/). The
+# default, the paper's, names features plainly; another group prefixes every feature name
+# with "<group>:", so a model's recorded feature names say which group it reads.
+DEFAULT_FEATURE_GROUP = "operator"
+FEATURE_GROUP_SEPARATOR = ":"
+
+
+def feature_group_of(feature_names: Sequence[str]) -> str:
+    """The `features` group a feature schema belongs to (its names' prefix, if any)."""
+    if not feature_names or FEATURE_GROUP_SEPARATOR not in feature_names[0]:
+        return DEFAULT_FEATURE_GROUP
+    return feature_names[0].split(FEATURE_GROUP_SEPARATOR, 1)[0]
+
 
 class Domain(ABC):
     """A TAMP domain: symbolic model, simulator, features, aux signals and rendering."""
@@ -34,6 +48,9 @@ class Domain(ABC):
     # controllers of unrelated domain families never share a learned model. Empty for the
     # planar pick-and-place suite, whose members share their controllers on purpose.
     sampler_namespace: str = ""
+    # The `features` group of `features` / `feature_names` (DEFAULT_FEATURE_GROUP unless the
+    # domain composes another one).
+    feature_group: str = DEFAULT_FEATURE_GROUP
 
     @property
     @abstractmethod
@@ -114,8 +131,23 @@ class Domain(ABC):
         return type(self).render is not Domain.render
 
 
+@dataclass(frozen=True)
+class SampleOutcome:
+    """What the planner learned from one counted sampler call: did its step pass?"""
+
+    ground_op: GroundOperator  # the operator the call was made for (the same object)
+    source: str  # the component that produced the params (`sample`'s source)
+    passed: bool  # simulated without failure and the step's atoms held
+    cost: int = 1  # samples the call spent (a sampler's internal tries included)
+
+
 class Sampler(ABC):
-    """Proposes continuous parameters for one skeleton step."""
+    """Proposes continuous parameters for one skeleton step.
+
+    The planner reports, in call order, the outcome of every call it counted (`observe`)
+    and, when the problem ends, which of those calls the returned plan is made of
+    (`observe_plan`); samplers that learn nothing from outcomes ignore both.
+    """
 
     @abstractmethod
     def sample(
@@ -124,19 +156,34 @@ class Sampler(ABC):
         """Return (params, source), source naming the component that produced them."""
 
     def sample_with_cost(
-        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+        self,
+        state: State,
+        ground_op: GroundOperator,
+        rng: np.random.Generator,
+        max_cost: int | None = None,
     ) -> tuple[np.ndarray, str, int]:
         """(params, source, samples spent): what the planner calls.
 
         A sampler that rejects proposals internally (the hand-crafted household samplers)
         reports every internal try as spent; the total budget B counts them all, while the
-        per-step limit M counts calls.
+        per-step limit M counts calls. `max_cost` is what is left of B (None: unbounded);
+        such a sampler stops its tries there, and the planner ends the search as a failure
+        when a call reports more.
         """
         params, source = self.sample(state, ground_op, rng)
         return params, source, 1
 
     def reset(self) -> None:  # noqa: B027 - optional hook
         """Forget per-problem caches (called before each problem)."""
+
+    def observe(self, outcome: SampleOutcome) -> None:  # noqa: B027 - optional hook
+        """The outcome of the problem's next counted call (never of an uncounted one)."""
+
+    def observe_plan(self, plan_calls: Sequence[int]) -> None:  # noqa: B027 - optional hook
+        """The problem ended: positions (in `observe` order) of the returned plan's calls.
+
+        Empty when the problem was not solved; called once per problem, after its last call.
+        """
 
     def describe(self) -> dict[str, Any]:
         """Small JSON-able description for logs."""
@@ -148,9 +195,13 @@ class CostedSampler(Sampler):
 
     @abstractmethod
     def sample_with_cost(
-        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+        self,
+        state: State,
+        ground_op: GroundOperator,
+        rng: np.random.Generator,
+        max_cost: int | None = None,
     ) -> tuple[np.ndarray, str, int]:
-        """(params, source, samples spent)."""
+        """(params, source, samples spent, at most `max_cost`)."""
 
     def sample(
         self, state: State, ground_op: GroundOperator, rng: np.random.Generator

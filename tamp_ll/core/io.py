@@ -1,11 +1,12 @@
-"""Atomic file writes: readers never see half a file, and a crash keeps the old one."""
+"""Atomic file writes (readers never see half a file; a crash keeps the old one), and the
+closing line that names where a run's outputs went."""
 
 from __future__ import annotations
 
 import json
 import os
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
@@ -41,3 +42,19 @@ def write_json_atomic(path: str | Path, data: Any) -> None:
     """Write JSON atomically."""
     with atomic_path(path) as tmp:
         tmp.write_text(json.dumps(data, indent=2, sort_keys=True) + "\n")
+
+
+def outputs_line(folder: str | Path, names: Iterable[str]) -> str:
+    """`outputs in <folder>: a, b`: a run's closing line, naming its main files that exist.
+
+    A name with `*` stands for the files it matches, shown with their count.
+    """
+    folder = Path(folder)
+    shown = []
+    for name in names:
+        if "*" in name:
+            count = len(list(folder.glob(name)))
+            shown += [f"{name} ({count})"] if count else []
+        elif (folder / name).exists():
+            shown.append(name)
+    return f"outputs in {folder}: {', '.join(shown) or 'none'}"

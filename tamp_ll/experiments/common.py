@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
@@ -19,12 +20,18 @@ from tamp_ll.config.loading import (  # noqa: F401 - re-exported for experiments
     instantiate,
     load_domain,
     load_option,
+    typed_node,
 )
 from tamp_ll.core.interfaces import Domain, Sampler
 from tamp_ll.core.seeding import MAX_SEED, problem_rngs
 from tamp_ll.core.settings import settings_from
 from tamp_ll.core.structs import Task
 from tamp_ll.planning.sesame import PlannerConfig, PlannerConfigError, PlanResult, SeSamEPlanner
+
+if TYPE_CHECKING:  # imported where used: torch and Lightning load only when needed
+    from tamp_ll.experiments.loggers import RunLogger
+    from tamp_ll.learning.aux_norm import AuxNormSettings
+    from tamp_ll.models.config import DiffusionConfig, NSRTConfig, TrainerSettings
 
 
 class RunInterrupted(KeyboardInterrupt):
@@ -77,7 +84,7 @@ def build_planner_config(cfg: DictConfig) -> PlannerConfig:
         raise ConfigError(str(exc)) from exc
 
 
-def build_model_config(cfg: DictConfig):  # noqa: ANN201 - DiffusionConfig
+def build_model_config(cfg: DictConfig) -> DiffusionConfig:
     """Validated diffusion settings from `cfg.model`."""
     from tamp_ll.models.config import DiffusionConfig
 
@@ -87,7 +94,7 @@ def build_model_config(cfg: DictConfig):  # noqa: ANN201 - DiffusionConfig
         raise ConfigError(str(exc)) from exc
 
 
-def build_nsrt_config(cfg: DictConfig):  # noqa: ANN201 - NSRTConfig
+def build_nsrt_config(cfg: DictConfig) -> NSRTConfig:
     """Validated NSRT settings from `cfg.nsrt`."""
     from tamp_ll.models.config import NSRTConfig
 
@@ -97,7 +104,7 @@ def build_nsrt_config(cfg: DictConfig):  # noqa: ANN201 - NSRTConfig
         raise ConfigError(str(exc)) from exc
 
 
-def build_trainer_settings(cfg: DictConfig):  # noqa: ANN201 - TrainerSettings
+def build_trainer_settings(cfg: DictConfig) -> TrainerSettings:
     """Validated `cfg.trainer`."""
     from tamp_ll.models.config import TrainerSettings
 
@@ -107,7 +114,7 @@ def build_trainer_settings(cfg: DictConfig):  # noqa: ANN201 - TrainerSettings
         raise ConfigError(f"bad trainer config: {exc}") from exc
 
 
-def build_aux_norm_settings(cfg: DictConfig):  # noqa: ANN201 - AuxNormSettings
+def build_aux_norm_settings(cfg: DictConfig) -> AuxNormSettings:
     """`cfg.aux_norm` without the cache location, validated."""
     from tamp_ll.learning.aux_norm import AuxNormSettings
 
@@ -118,7 +125,7 @@ def build_aux_norm_settings(cfg: DictConfig):  # noqa: ANN201 - AuxNormSettings
         raise ConfigError(str(exc)) from exc
 
 
-def build_logger(cfg: DictConfig, run_dir: Path):  # noqa: ANN201 - RunLogger
+def build_logger(cfg: DictConfig, run_dir: Path) -> RunLogger:
     """The configured Lightning logger in the run directory, wrapped as a RunLogger."""
     from tamp_ll.experiments.loggers import RunLogger
 
@@ -162,6 +169,7 @@ def check_task_generation(domain: Domain, what: str = "domain") -> None:
 
 def validate_common(cfg: DictConfig) -> None:
     """Checks every experiment shares: seed, threads, budgets, models, logger, domain."""
+    check_int64(OmegaConf.to_container(cfg, resolve=True))
     seed = cfg.seed
     if not 0 <= seed <= MAX_SEED:
         raise ConfigError(f"seed must be an integer in [0, 2**63 - 1], got {seed}")
@@ -176,13 +184,50 @@ def validate_common(cfg: DictConfig) -> None:
     build_nsrt_config(cfg)
     build_trainer_settings(cfg)
     build_aux_norm_settings(cfg)
+    check_writable_dir(str(cfg.aux_norm.cache_dir), "aux_norm.cache_dir")
+    typed_node(cfg.strategy, "strategy")
     validate_logger(cfg)
+
+
+INT64 = (-(2**63), 2**63 - 1)  # numpy and torch index with 64-bit integers
+
+
+def check_int64(node: Any, path: str = "") -> None:
+    """Every integer setting fits in 64 bits (larger ones overflow deep inside a run)."""
+    if isinstance(node, dict):
+        for key, value in node.items():
+            check_int64(value, f"{path}.{key}" if path else str(key))
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            check_int64(value, f"{path}[{i}]")
+    elif isinstance(node, int) and not INT64[0] <= node <= INT64[1]:
+        raise ConfigError(f"{path}={node} is too large: integers must fit in 64 bits")
+
+
+def check_writable_dir(value: str, key: str) -> None:
+    """A directory the run will create or write into can be: probed with a temporary dir."""
+    import tempfile
+
+    if not value.strip():
+        raise ConfigError(f"{key} is empty: name a directory")
+    path = Path(value)
+    existing = next(p for p in [path, *path.absolute().parents] if p.exists())
+    if not existing.is_dir():
+        raise ConfigError(f"{key}={value}: {existing} is not a directory")
+    try:
+        os.rmdir(tempfile.mkdtemp(dir=existing, prefix=".tamp_ll-probe-"))
+    except OSError as exc:
+        raise ConfigError(
+            f"{key}={value} is not writable: creating a directory in {existing} fails "
+            f"({exc.strerror})"
+        ) from exc
 
 
 def validate_logger(cfg: DictConfig) -> None:
     """The logger's target exists and its settings make sense (nothing is started)."""
     from tamp_ll.experiments.loggers import LoggerConfigError, check_wandb_mode
 
+    typed_node(cfg.logger, "logger")
     target = str(cfg.logger.get("_target_", ""))
     if target.endswith("wandb_logger"):
         try:

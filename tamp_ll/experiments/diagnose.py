@@ -8,7 +8,9 @@ each learned candidate's aux error and the mixture's weights. `diagnostics.md` r
 controller: how the weights are spread, how often each component's proposals are valid,
 how well a lower aux error predicts validity (AUC), how often the lower-error component is
 the valid one when exactly one of the two is, and how valid the candidate with the lowest
-error among several of a component is.
+error among several of a component is. Next to the mixture's weights it reports those a
+shadow competence weighting (default settings, fed the planner's outcomes, its own
+generator) would give at the same calls.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ import logging
 import math
 import time
 from collections import defaultdict
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -25,8 +28,8 @@ import numpy as np
 from omegaconf import DictConfig
 
 from tamp_ll.config.loading import ConfigError
-from tamp_ll.core.interfaces import CostedSampler, Domain
-from tamp_ll.core.io import write_json_atomic
+from tamp_ll.core.interfaces import CostedSampler, Domain, SampleOutcome
+from tamp_ll.core.io import outputs_line, write_json_atomic
 from tamp_ll.core.keys import generic_key, specialized_key
 from tamp_ll.core.seeding import problem_rngs, seed_everything
 from tamp_ll.core.structs import GroundOperator, State
@@ -39,14 +42,15 @@ from tamp_ll.experiments.common import (
     container,
     positive_int,
 )
+from tamp_ll.experiments.offline import EVAL_STREAM  # the offline evaluation's problems
 from tamp_ll.models.bank import CheckpointError, ModelBank
 from tamp_ll.models.sampling import apply_sampling_settings
 from tamp_ll.planning.sesame import SeSamEPlanner
+from tamp_ll.samplers.competence import CompetenceWeighting
 from tamp_ll.samplers.mixture import MixtureSampler
 from tamp_ll.samplers.weighting import aux_error, uniform_error
 
 log = logging.getLogger(__name__)
-EVAL_STREAM = 2  # the offline evaluation's problems
 LEARNED = ("specialized", "generic")
 
 
@@ -84,6 +88,7 @@ class ControllerStats:
 
     calls: int = 0
     weights: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
+    competence: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
     valid: dict[str, list[bool]] = field(default_factory=lambda: defaultdict(list))
     errors: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
     first_valid: dict[str, list[bool]] = field(default_factory=lambda: defaultdict(list))
@@ -100,22 +105,46 @@ class ProbingSampler(CostedSampler):
         self.rng = np.random.default_rng([seed, 31])
         self.stats: dict[str, ControllerStats] = defaultdict(ControllerStats)
         self.probed = 0
+        # What the competence weighting would weigh at the same calls (evidence carried over).
+        self.shadow = CompetenceWeighting()
+        self.shadow_rng = np.random.default_rng([seed, 37])
 
     def reset(self) -> None:
-        """Reset the mixture (its candidate cache)."""
+        """Reset the mixture (its candidate cache) and the shadow's problem."""
         self.mixture.reset()
+        self.shadow.reset()
+
+    def observe(self, outcome: SampleOutcome) -> None:
+        """Forward the outcome to the mixture and to the shadow competence weighting."""
+        self.mixture.observe(outcome)
+        plan = self.mixture._plans[id(outcome.ground_op)]
+        entry = plan.entries[plan.names.index(outcome.source)]
+        self.shadow.observe(entry, outcome.passed, outcome.cost)
+
+    def observe_plan(self, plan_calls: Sequence[int]) -> None:
+        """Forward the plan credit to the mixture and the shadow."""
+        self.mixture.observe_plan(plan_calls)
+        self.shadow.observe_plan(plan_calls)
 
     def sample_with_cost(
-        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+        self,
+        state: State,
+        ground_op: GroundOperator,
+        rng: np.random.Generator,
+        max_cost: int | None = None,
     ) -> tuple[np.ndarray, str, int]:
         """Probe (while under the probe budget), then the mixture's own draw."""
         if self.probed < self.max_calls:
             self._probe(state, ground_op)
-        result = self.mixture.sample_with_cost(state, ground_op, rng)
+        result = self.mixture.sample_with_cost(state, ground_op, rng, max_cost)
         if self.probed <= self.max_calls and self.mixture.last_weights:
             stats = self.stats[generic_key(self.mixture.domain, ground_op)]
             for name, weight in self.mixture.last_weights.items():
                 stats.weights[name].append(weight)
+            plan = self.mixture._plan(ground_op)
+            shares = self.shadow.shares(plan.entries, self.shadow_rng)
+            for name, share in zip(plan.names, shares, strict=True):
+                stats.competence[name].append(share)
         return result
 
     def _valid(self, state: State, op: GroundOperator, params: np.ndarray) -> bool:
@@ -181,6 +210,9 @@ def report(stats: dict[str, ControllerStats], aux_dims: dict[str, int]) -> dict[
             name: np.percentile(w, [25, 50, 75]).round(3).tolist() for name, w in s.weights.items()
         }
         entry["mean_weight"] = {name: float(np.mean(w)) for name, w in s.weights.items()}
+        entry["mean_competence_weight"] = {
+            name: float(np.mean(w)) for name, w in s.competence.items()
+        }
         entry["valid_rate"] = {name: float(np.mean(v)) for name, v in s.valid.items() if v}
         entry["error_auc"] = {}
         entry["median_error"] = {}
@@ -216,16 +248,20 @@ def markdown(diagnostics: dict[str, Any], candidates: int) -> str:
         )
 
     lines = [
-        f"| controller | calls | mean weight spec / gen / base | valid spec / gen / base | "
-        f"AUC of -err spec / gen | lower error right | best of {candidates} valid spec / gen |",
-        "|---|---:|---|---|---|---:|---|",
+        f"| controller | calls | mean weight spec / gen / base | competence weight spec / gen / "
+        f"base | valid spec / gen / base | AUC of -err spec / gen | lower error right | "
+        f"best of {candidates} valid spec / gen |",
+        "|---|---:|---|---|---|---|---:|---|",
     ]
     for key, e in diagnostics.items():
         w, v, a, b = e["mean_weight"], e["valid_rate"], e["error_auc"], e["best_of_n_valid_rate"]
+        c = e.get("mean_competence_weight", {})
         base = next((n for n in w if n not in LEARNED), None)
         lines.append(
             f"| {key} | {e['calls']} | {w.get('specialized', 0):.2f} / {w.get('generic', 0):.2f}"
-            f" / {w.get(base, 0) if base else 0:.2f} | {pct(v.get('specialized'))} / "
+            f" / {w.get(base, 0) if base else 0:.2f} | {c.get('specialized', 0):.2f} / "
+            f"{c.get('generic', 0):.2f} / {c.get(base, 0) if base else 0:.2f} | "
+            f"{pct(v.get('specialized'))} / "
             f"{pct(v.get('generic'))} / {pct(v.get('base'))} | "
             f"{a.get('specialized') or 0:.2f} / {a.get('generic') or 0:.2f} | "
             f"{pct(e['lower_error_right'])} ({e['disagreements']}) | "
@@ -265,4 +301,5 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
     }
     write_json_atomic(ctx.run_dir / "diagnostics.json", summary)
     log.info("mixture diagnostics on %s:\n%s", domain.name, table)
+    log.info("%s", outputs_line(ctx.run_dir, ("diagnostics.md", "diagnostics.json")))
     return summary

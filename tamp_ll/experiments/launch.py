@@ -8,7 +8,9 @@ and leaves nothing behind; an existing run's files are never touched.
 
 from __future__ import annotations
 
+import errno
 import importlib
+import itertools
 import logging
 import os
 import re
@@ -113,6 +115,7 @@ class ComposedJob:
     sweep_dir: Path
     experiment: str
     sweeper_params: dict[str, str]  # hydra.sweeper.params (sweeps a config defines)
+    launcher: dict[str, Any] = field(default_factory=dict)  # hydra.launcher (a multirun's)
 
 
 def compose_job(line: CommandLine, overrides: Sequence[str]) -> ComposedJob:
@@ -134,19 +137,29 @@ def compose_job(line: CommandLine, overrides: Sequence[str]) -> ComposedJob:
             HydraConfig.instance().set_config(cfg)
             keys = [k for k in cfg if k != "hydra"]
             job = OmegaConf.to_container(OmegaConf.masked_copy(cfg, keys), resolve=True)
-            run_dir = str(OmegaConf.select(cfg, "hydra.run.dir"))
-            sweep_dir = str(OmegaConf.select(cfg, "hydra.sweep.dir"))
+            run_dir = str(OmegaConf.select(cfg, "hydra.run.dir") or "")
+            sweep_dir = str(OmegaConf.select(cfg, "hydra.sweep.dir") or "")
             experiment = str(cfg.hydra.runtime.choices.get("experiment"))
             params = OmegaConf.select(cfg, "hydra.sweeper.params") or {}
             sweeper_params = {str(k): str(v) for k, v in params.items()}
+            launcher = OmegaConf.to_container(cfg.hydra.launcher, resolve=True)
     except ConfigError:
         raise
-    except Exception as exc:  # noqa: BLE001 - Hydra and OmegaConf raise many types
+    except Exception as exc:  # Hydra and OmegaConf raise many types
         raise ConfigError(hydra_error_line(exc)) from exc
     finally:
         GlobalHydra.instance().clear()
+    key, value = ("hydra.sweep.dir", sweep_dir) if line.multirun else ("hydra.run.dir", run_dir)
+    if not value.strip():
+        # Path("") is the current directory: the run would be written where the shell is.
+        raise ConfigError(f"{key} is empty: name a directory (or leave it out for the default)")
     return ComposedJob(
-        OmegaConf.create(job), Path(run_dir), Path(sweep_dir), experiment, sweeper_params
+        OmegaConf.create(job),
+        Path(run_dir),
+        Path(sweep_dir),
+        experiment,
+        sweeper_params,
+        launcher if isinstance(launcher, dict) else {},
     )
 
 
@@ -156,13 +169,12 @@ def sweep_jobs(line: CommandLine) -> list[list[str]]:
     Sweeps a config defines (`hydra.sweeper.params`, e.g. `study=small`) come first and the
     command line's overrides after them, as Hydra's basic sweeper does.
     """
-    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
     from hydra.core.override_parser.overrides_parser import OverridesParser
 
     parser = OverridesParser.create()
     try:
         parsed = parser.parse_overrides(list(line.overrides))
-    except Exception as exc:  # noqa: BLE001
+    except Exception as exc:
         raise ConfigError(hydra_error_line(exc)) from exc
     fixed = [o.input_line for o in parsed if not o.is_sweep_override()]
     params = compose_job(line, fixed).sweeper_params
@@ -170,10 +182,39 @@ def sweep_jobs(line: CommandLine) -> list[list[str]]:
     from_config = [f"{k}={v}" for k, v in params.items() if k not in given]
     try:
         everything = parser.parse_overrides(from_config + list(line.overrides))
-        batches = BasicSweeper.split_arguments(everything, None)
-    except Exception as exc:  # noqa: BLE001
+        return sweep_product(everything)
+    except ConfigError:
+        raise
+    except Exception as exc:
         raise ConfigError(hydra_error_line(exc)) from exc
-    return [job for batch in batches for job in batch]
+
+
+def sweep_product(overrides: Sequence[Any]) -> list[list[str]]:
+    """The jobs of parsed overrides, as Hydra's basic sweeper orders them (public API only).
+
+    A key given twice keeps its first position and its last value; the jobs are the
+    cartesian product of every key's values, the last key varying fastest.
+    """
+    values: dict[str, list[str]] = {}
+    for override in overrides:
+        key = override.get_key_element()
+        if not override.is_sweep_override():
+            values[key] = [f"{key}={override.get_value_element_as_str()}"]
+        elif override.is_discrete_sweep():
+            values[key] = [f"{key}={v}" for v in override.sweep_string_iterator()]
+        else:
+            raise ConfigError(f"'{override.input_line}': range and interval sweeps need a sweeper")
+    return [list(job) for job in itertools.product(*values.values())]
+
+
+def check_launcher(launcher: dict[str, Any]) -> None:
+    """Settings a launcher would only refuse after the sweep started (joblib's n_jobs=0)."""
+    if str(launcher.get("_target_", "")).endswith("JoblibLauncher"):
+        n_jobs = launcher.get("n_jobs")
+        if isinstance(n_jobs, bool) or not isinstance(n_jobs, int) or n_jobs == 0:
+            raise ConfigError(
+                f"hydra.launcher.n_jobs must be a non-zero integer (-1: every core), got {n_jobs}"
+            )
 
 
 # ----- validating -------------------------------------------------------------------------
@@ -203,6 +244,21 @@ def job_config(cfg: DictConfig) -> dict[str, Any]:
     return {k: v for k, v in OmegaConf.to_container(cfg, resolve=True).items() if k != "hydra"}
 
 
+def missing_dirs(path: Path) -> list[Path]:
+    """The directory and those of its ancestors that do not exist yet, deepest first."""
+    return [p for p in [path, *path.absolute().parents] if not p.exists()]
+
+
+def remove_empty(created: list[Path]) -> None:
+    """Undo the directories a refused claim made (a too-long last name leaves its parents)."""
+    for folder in created:
+        try:
+            folder.rmdir()
+        except OSError as exc:
+            if exc.errno not in (errno.ENOENT, errno.ENAMETOOLONG):
+                return  # not empty: someone else's now
+
+
 @dataclass
 class Preflight:
     """What preflight found and holds: the run (or sweep) directory claimed for this command."""
@@ -220,6 +276,7 @@ def preflight(line: CommandLine) -> Preflight:
     if not line.multirun:
         job = compose_job(line, line.overrides)
         module = validate_job(job.cfg)
+        created = missing_dirs(job.run_dir)
         try:
             held = claim(
                 job.run_dir,
@@ -231,20 +288,24 @@ def preflight(line: CommandLine) -> Preflight:
                 resumable=getattr(module, "RESUMABLE", False),
             )
         except RunDirError as exc:
+            remove_empty(created)
             raise ConfigError(str(exc)) from exc
         run_dir_override = f"hydra.run.dir={quote_override_value(str(job.run_dir))}"
         return Preflight([*line.overrides, run_dir_override], claim=held)
     sweep_dir: Path | None = None
     for overrides in sweep_jobs(line):
         job = compose_job(line, overrides)
+        check_launcher(job.launcher)
         validate_job(job.cfg)
         if bool(job.cfg.resume):
             raise ConfigError("resume=true works for single runs, not for a multirun sweep")
         sweep_dir = sweep_dir or job.sweep_dir
     assert sweep_dir is not None
+    created = missing_dirs(sweep_dir)
     try:
         prepare_dir(sweep_dir)
     except RunDirError as exc:
+        remove_empty(created)
         raise ConfigError(str(exc)) from exc
     if any(sweep_dir.iterdir()):
         raise ConfigError(
@@ -380,9 +441,11 @@ def main(argv: Sequence[str] | None = None) -> None:
     global _PREFLIGHT
     argv = list(sys.argv[1:] if argv is None else argv)
     os.environ.setdefault("WANDB_MODE", "offline")
+    from tamp_ll.config.help import register_help_resolvers
     from tamp_ll.config.schema import register_schemas
 
     register_schemas()
+    register_help_resolvers()  # read by --help's template (conf/config.yaml)
     line = parse_command_line(argv)
     if not line.info_only:
         try:

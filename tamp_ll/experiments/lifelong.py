@@ -11,6 +11,11 @@ and the problems of a cycle may be planned, and an update's models fitted, in pa
 After every problem and every update the run's state is saved atomically under
 `workspace/` (stream position, counters, the bank with its optimizer states); the records
 of every problem are in `store/`. `resume=true` continues a run killed at any point.
+
+With the competence weighting, the evidence of every problem is merged, in index order,
+into a ledger saved with the state (`state.json`, `extra.competence`); each chunk of
+problems is planned from the ledger at its start, and each update applies the weighting's
+`at_update` rule to the evidence of the models it changed (samplers/competence.py).
 """
 
 from __future__ import annotations
@@ -28,7 +33,7 @@ import numpy as np
 from omegaconf import DictConfig
 
 from tamp_ll.config.loading import ConfigError, load_option
-from tamp_ll.core.io import atomic_path, write_json_atomic
+from tamp_ll.core.io import atomic_path, outputs_line, write_json_atomic
 from tamp_ll.core.keys import controller_key
 from tamp_ll.core.seeding import seed_everything
 from tamp_ll.experiments.common import (
@@ -55,13 +60,19 @@ from tamp_ll.learning.strategies import UpdateStrategy
 from tamp_ll.learning.updates import update_bank
 from tamp_ll.models.bank import NORM_DOMAIN_SEPARATOR, ModelBank
 from tamp_ll.samplers.base import LearnedSampler, required_models
+from tamp_ll.samplers.competence import CompetenceWeighting, EvidenceLedger, outcome_weighting
 
 log = logging.getLogger(__name__)
+OUTPUTS = (  # the closing line's files
+    "lifelong.png", "metrics.jsonl", "cycles.jsonl", "summary.json", "forgetting.md",
+    "metrics.csv",
+)  # fmt: skip
 RESUMABLE = True
 STREAM = 3  # the lifelong stream's problem generators: problem_rngs(seed, index, STREAM)
 FORGETTING_STREAM = 1000  # + the domain's position in lifelong.domains: held-out problems
 DOMAIN_ORDERS = ("shuffled", "fixed")
 STATE_FILE = "state.json"
+COMPETENCE = "competence"  # StreamState.extra entry: the evidence ledger's state
 FAULT_ENV = "TAMP_LL_FAULT"  # test hook: SIGKILL this process at a named point
 
 
@@ -259,6 +270,7 @@ class Lifelong:
     strategy: UpdateStrategy
     workspace: Workspace
     positives: str
+    competence: CompetenceWeighting | None = None  # an outcome-learning weighting's settings
 
     @property
     def learns(self) -> bool:
@@ -272,11 +284,13 @@ def prepare(cfg: DictConfig, ctx: RunContext) -> Lifelong:
     nodes = {name: container(load_option("domain", name)) for name in stream.names}
     controllers: dict[str, Any] = {}
     specs: list[Any] = []
+    competence = None
     for node in nodes.values():
         domain = build_domain(node)
         controllers.update({controller_key(domain, c): c for c in domain.controllers})
         sampler = build_sampler(cfg.sampler, domain)
         specs = specs or list(required_models(sampler))
+        competence = competence or outcome_weighting(sampler)
         close = getattr(domain, "close", None)
         if close is not None:
             close()
@@ -291,6 +305,7 @@ def prepare(cfg: DictConfig, ctx: RunContext) -> Lifelong:
         build_strategy(cfg),
         Workspace(ctx.run_dir),
         positives,
+        competence,
     )
 
 
@@ -319,7 +334,9 @@ def new_bank(run: Lifelong) -> ModelBank:
     )
 
 
-def recipe_for(run: Lifelong, name: str, bank: ModelBank) -> PlanRecipe:
+def recipe_for(
+    run: Lifelong, name: str, bank: ModelBank, weighting_state: dict[str, Any] | None = None
+) -> PlanRecipe:
     """How workers rebuild the planner of one domain with the current samplers."""
     life = run.cfg.lifelong
     return PlanRecipe(
@@ -330,8 +347,16 @@ def recipe_for(run: Lifelong, name: str, bank: ModelBank) -> PlanRecipe:
         record_transitions=True,
         include_failures=True,
         max_other_records=int(life.max_other_records),
+        weighting_state=weighting_state,
         torch_threads=run.cfg.torch_threads,
     )
+
+
+def ledger_of(run: Lifelong, state: StreamState) -> EvidenceLedger | None:
+    """The competence evidence of the run as `state` committed it (None without one)."""
+    if run.competence is None:
+        return None
+    return run.competence.new_ledger(state.extra.get(COMPETENCE))
 
 
 def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
@@ -347,6 +372,7 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
     workspace.restore(state)
     bank = ModelBank.load(workspace.folder / state.bank_file) if state.bank_file else new_bank(life)
     data = workspace.store.load(0, state.problems_done)
+    ledger = ledger_of(life, state)
     logger = build_logger(cfg, ctx.run_dir)
     for record in _read_jsonl(workspace.metrics):  # a resumed run's curves start complete
         logger.log(record, step=record["index"])
@@ -366,10 +392,10 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
             if state.updates_done <= cycle:
                 todo = [i for i in indices if i >= state.problems_done]
                 if todo:
-                    _plan_cycle(life, bank, state, data, todo, cycle, logger)
-                _update(life, bank, state, data, cycle, trainer)
+                    _plan_cycle(life, bank, state, data, todo, cycle, logger, ledger)
+                _update(life, bank, state, data, cycle, trainer, ledger)
             if cfg.lifelong.forgetting_eval and indices.stop % stream.problems_per_domain == 0:
-                _forgetting(life, bank, state, stream.block_of(indices.stop - 1))
+                _forgetting(life, bank, state, stream.block_of(indices.stop - 1), ledger)
         summary = write_outputs(life, state)
         logger.log_summary(summary)
     except KeyboardInterrupt as exc:
@@ -392,6 +418,7 @@ def _plan_cycle(
     todo: list[int],
     cycle: int,
     logger: Any,
+    ledger: EvidenceLedger | None = None,
 ) -> None:
     """Plan the cycle's remaining problems with the samplers of the last update."""
     workspace, stream = run.workspace, run.stream
@@ -419,6 +446,8 @@ def _plan_cycle(
         logger.log(record, step=outcome.index)
         state.problems_done = outcome.index + 1
         state.planning_s += outcome.record["timings"]["total_s"]
+        if ledger is not None:
+            state.extra[COMPETENCE] = ledger.state()  # merged by plan_indices, saved with it
         workspace.save_state(state)
 
     for name, indices in by_domain.items():
@@ -429,6 +458,7 @@ def _plan_cycle(
             indices,
             workers=int(run.cfg.lifelong.workers),
             on_outcome=commit,
+            ledger=ledger,
         )
     done = sum(1 for i in todo if i < state.problems_done)
     log.info(
@@ -449,6 +479,7 @@ def _update(
     data: TransitionDataset,
     cycle: int,
     trainer: Any,
+    ledger: EvidenceLedger | None = None,
 ) -> None:
     """Update the models after a cycle; commit the bank, the cycle record and the state."""
     workspace, stream = run.workspace, run.stream
@@ -492,6 +523,9 @@ def _update(
     state.updates_done = cycle + 1
     state.train_s += seconds
     state.bank_file = bank_file
+    if ledger is not None:
+        ledger.at_update(r.model for r in reports)
+        state.extra[COMPETENCE] = ledger.state()
     workspace.save_state(state)
     workspace.drop_old_banks(bank_file)
     if reports:
@@ -504,8 +538,15 @@ def _update(
         )
 
 
-def _forgetting(run: Lifelong, bank: ModelBank, state: StreamState, block: int) -> None:
-    """After a domain's block: plan held-out problems of every domain seen so far."""
+def _forgetting(
+    run: Lifelong,
+    bank: ModelBank,
+    state: StreamState,
+    block: int,
+    ledger: EvidenceLedger | None = None,
+) -> None:
+    """After a domain's block: plan held-out problems of every domain seen so far (with the
+    competence evidence so far, frozen: held-out problems teach nothing)."""
     stream, workspace = run.stream, run.workspace
     seen = [stream.names[i] for i in stream.order[: block + 1]]
     # Block b writes one line per domain seen so far: b + 1 lines, (b + 1)(b + 2) / 2 in all.
@@ -514,8 +555,9 @@ def _forgetting(run: Lifelong, bank: ModelBank, state: StreamState, block: int) 
         return
     for name in seen[state.forgetting_done - written_before :]:
         position = stream.names.index(name)
+        frozen = ledger.frozen_state() if ledger is not None else None
         outcomes = plan_indices(
-            recipe_for(run, name, bank),
+            recipe_for(run, name, bank, frozen),
             run.ctx.seed,
             FORGETTING_STREAM + position,
             range(int(run.cfg.lifelong.forgetting_problems)),
@@ -596,7 +638,7 @@ def write_outputs(run: Lifelong, state: StreamState) -> dict[str, Any]:
         state.train_s,
         state.planning_s,
     )
-    log.info("outputs in %s: lifelong.png, metrics.jsonl, cycles.jsonl, summary.json", ctx.run_dir)
+    log.info("%s", outputs_line(ctx.run_dir, OUTPUTS))
     return summary
 
 

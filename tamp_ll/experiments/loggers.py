@@ -1,8 +1,9 @@
 """Experiment loggers (`logger=none|csv|wandb`): Lightning's CSVLogger and WandbLogger.
 
 metrics.jsonl and summary.json are always written; a logger adds a copy of the numeric
-fields of every record: `metrics.csv` in the run directory, or an offline wandb run under
-it (`logger.mode=online` syncs, and then needs an API key).
+fields of every record (integers as integers) and its `domain`: `metrics.csv` in the run
+directory, or an offline wandb run under it (`logger.mode=online` syncs, and then needs an
+API key).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 WANDB_MODES = ("offline", "online", "disabled")
+LABEL_KEYS = ("domain",)  # string fields logged with each record's numbers
 
 
 class LoggerConfigError(ValueError):
@@ -32,15 +34,20 @@ def flatten(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
     return out
 
 
-def numeric(record: dict[str, Any]) -> dict[str, float]:
-    """The numeric (and boolean, as 0 / 1) fields of a record, flattened."""
-    values: dict[str, float] = {}
+def numeric(record: dict[str, Any]) -> dict[str, int | float]:
+    """The numeric (and boolean, as 0 / 1) fields of a record, flattened; ints stay ints."""
+    values: dict[str, int | float] = {}
     for key, value in flatten(record).items():
         if isinstance(value, bool):
-            values[key] = float(value)
+            values[key] = int(value)
         elif isinstance(value, int | float):
-            values[key] = float(value)
+            values[key] = value
     return values
+
+
+def labels(record: dict[str, Any]) -> dict[str, str]:
+    """The record's top-level `LABEL_KEYS` that are strings (which domain a row is about)."""
+    return {k: record[k] for k in LABEL_KEYS if isinstance(record.get(k), str)}
 
 
 def csv_logger(save_dir: str | Path) -> Any:
@@ -115,9 +122,9 @@ class RunLogger:
             self.backend.log_hyperparams(flatten(config))
 
     def log(self, record: dict[str, Any], step: int) -> None:
-        """The numeric fields of one record."""
+        """The numeric fields of one record, and its labels (the domain)."""
         if self.backend is not None:
-            self.backend.log_metrics(numeric(record), step=step)
+            self.backend.log_metrics({**numeric(record), **labels(record)}, step=step)
 
     def log_summary(self, summary: dict[str, Any]) -> None:
         """The run's summary (wandb run summary; nothing extra for CSV)."""

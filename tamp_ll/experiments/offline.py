@@ -5,7 +5,10 @@ K problems are solved (`offline.num_train_problems`; cached and nested in K); th
 fitted on the plans' steps; then every sampler in `offline.eval_samplers` plans the same
 fresh problems of each domain. Methods with `training_scope: domain` use models fitted on
 that domain's data alone; `training_scope: all` (the cross-domain samplers) use generic
-models fitted on every domain's data pooled.
+models fitted on every domain's data pooled. A sampler that learns from the planner's
+outcomes (the competence weighting) starts every domain's evaluation from an empty posterior
+and merges its evidence in fixed chunks of problems in index order, so `offline.workers`
+does not change the results.
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ from typing import Any
 from omegaconf import DictConfig
 
 from tamp_ll.core.interfaces import Domain
-from tamp_ll.core.io import write_json_atomic
+from tamp_ll.core.io import outputs_line, write_json_atomic
 from tamp_ll.core.keys import controller_key
 from tamp_ll.core.seeding import seed_everything
 from tamp_ll.experiments.common import (
@@ -51,12 +54,18 @@ from tamp_ll.learning.updates import update_bank
 from tamp_ll.models.bank import CheckpointError, ModelBank, ModelSpec
 from tamp_ll.models.sampling import apply_sampling_settings
 from tamp_ll.samplers.base import LearnedSampler, required_models
+from tamp_ll.samplers.competence import outcome_weighting
 from tamp_ll.samplers.weighting import ReferenceData
 
 log = logging.getLogger(__name__)
 TRAIN_STREAM, EVAL_STREAM = 1, 2
 CROSS_DOMAIN = "cross_domain"  # the bank of generic models fitted on every domain's data
 UNIFORM_SAMPLER = {"_target_": "tamp_ll.samplers.uniform.UniformSampler"}
+# The closing line's files: the bank (banks/ for a suite) is what sampler.checkpoint takes.
+OUTPUTS = (
+    "bank.pt", "banks", "results.md", "samplers.png", "summary.json", "metrics_*.jsonl",
+    "metrics.csv",
+)  # fmt: skip
 
 
 # ----- what is evaluated ------------------------------------------------------------------
@@ -199,7 +208,7 @@ def collect(
     }
 
 
-def _collect_uncached(plan: Any, num_solved: int, max_attempts: int):  # noqa: ANN202
+def _collect_uncached(plan: Any, num_solved: int, max_attempts: int):
     from tamp_ll.learning.demonstrations import DemonstrationStats
 
     data, solved, attempted = TransitionDataset(), 0, 0
@@ -290,7 +299,7 @@ def train_banks(
     return banks
 
 
-def _fit_bank(cfg, bank, data, specs, controllers, trainer):  # noqa: ANN001, ANN202
+def _fit_bank(cfg, bank, data, specs, controllers, trainer):
     """Offline fits: fresh models on the solved plans, over `offline.workers` processes."""
     return update_bank(
         bank,
@@ -304,7 +313,7 @@ def _fit_bank(cfg, bank, data, specs, controllers, trainer):  # noqa: ANN001, AN
     )
 
 
-def _cross_domain_bank(cfg, members, banks, pooled, all_specs, controllers, seed, trainer, info):  # noqa: ANN001, ANN202
+def _cross_domain_bank(cfg, members, banks, pooled, all_specs, controllers, seed, trainer, info):
     """Generic models on every domain's data; the typed models borrowed from each domain."""
     suite = build_domain(cfg)
     norms, _, _ = load_or_estimate(
@@ -417,6 +426,7 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
     )
     write_json_atomic(ctx.run_dir / "summary.json", summary)
     log.info("offline results on %s:\n%s", domain.name, table)
+    log.info("%s", outputs_line(ctx.run_dir, OUTPUTS))
     return summary
 
 
@@ -478,6 +488,8 @@ def evaluate(
                 for controller, source, x, valid, in_plan in outcome.sources:
                     data.add(controller, source, x, valid, in_plan)
 
+            competence = outcome_weighting(sampler)
+            ledger = competence.new_ledger() if competence is not None else None
             plan_indices(
                 recipe,
                 ctx.seed,
@@ -485,8 +497,11 @@ def evaluate(
                 range(int(cfg.offline.num_eval_problems)),
                 workers=int(cfg.offline.workers),
                 on_outcome=keep,
+                ledger=ledger,
             )
             per_domain[name] = summarize(records, sum(r["timings"]["total_s"] for r in records))
+            if ledger is not None:
+                per_domain[name]["competence"] = ledger.summary()
             everything += records
     result = summarize(everything, sum(r["timings"]["total_s"] for r in everything))
     result["domains"] = per_domain

@@ -4,6 +4,11 @@ A `PlanRecipe` is everything a worker needs to rebuild the domain, the sampler (
 bank's weights) and the planner; every problem's task and planner generators come from
 (seed, stream, index). Workers run exactly the code the in-process path runs, so metrics are
 identical for any worker count (timings aside).
+
+A sampler that learns from the planner's outcomes (the competence weighting) plans each
+problem from the posterior its recipe carries, never from an earlier problem of the same
+process; given an `EvidenceLedger`, `plan_indices` plans chunk by chunk and merges each
+problem's evidence in index order (samplers/competence.py).
 """
 
 from __future__ import annotations
@@ -11,7 +16,7 @@ from __future__ import annotations
 import hashlib
 import pickle
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -21,6 +26,7 @@ from tamp_ll.core.keys import generic_key
 from tamp_ll.core.seeding import problem_rngs
 from tamp_ll.learning.records import TransitionRecord, records_from_result
 from tamp_ll.planning.sesame import PlannerConfig, PlanResult, SeSamEPlanner
+from tamp_ll.samplers.competence import Evidence, EvidenceLedger, outcome_weighting
 
 CHUNKS_PER_WORKER = 4  # smaller batches balance problems of very different cost
 
@@ -43,9 +49,17 @@ class PlanRecipe:
     token: str = field(default="", compare=False)
 
     def with_token(self) -> PlanRecipe:
-        """The recipe with a content hash, so workers rebuild only when it changes."""
-        digest = hashlib.sha256(pickle.dumps(self, protocol=4)).hexdigest()[:16]
+        """The recipe with a content hash, so workers rebuild only when it changes.
+
+        The weighting's state is not part of it: a new chunk's posterior is loaded into the
+        built sampler, whose bank stays.
+        """
+        digest = _digest(replace(self, weighting_state=None, token=""))
         return PlanRecipe(**{**self.__dict__, "token": digest})
+
+
+def _digest(value: Any) -> str:
+    return hashlib.sha256(pickle.dumps(value, protocol=4)).hexdigest()[:16]
 
 
 @dataclass
@@ -58,6 +72,7 @@ class ProblemOutcome:
     transitions: list[TransitionRecord]
     # (controller key, source, features, valid, in the solved plan) per sampler call
     sources: list[tuple[str, str, np.ndarray, bool, bool]] = field(default_factory=list)
+    evidence: Evidence | None = None  # an outcome-learning weighting's evidence of the problem
 
 
 @dataclass
@@ -67,6 +82,7 @@ class Built:
     domain: Domain
     sampler: Sampler
     planner: SeSamEPlanner
+    weighting_digest: str | None = None  # the weighting state loaded last
 
 
 _BUILT: dict[str, Built] = {}
@@ -76,6 +92,7 @@ def build(recipe: PlanRecipe) -> Built:
     """The (cached) domain, sampler and planner of a recipe in this process."""
     built = _BUILT.get(recipe.token) if recipe.token else None
     if built is not None:
+        _load_weighting(built, recipe)
         return built
     from tamp_ll.experiments.common import build_domain, build_sampler
     from tamp_ll.models.bank import ModelBank
@@ -84,13 +101,26 @@ def build(recipe: PlanRecipe) -> Built:
     bank = ModelBank.from_state(recipe.bank_state) if recipe.bank_state is not None else None
     kwargs = {"bank": bank} if bank is not None else {}
     sampler = build_sampler(recipe.sampler, domain, **kwargs)
-    if recipe.weighting_state is not None:
-        sampler.weighting.load_state(recipe.weighting_state)
     built = Built(domain, sampler, SeSamEPlanner(domain, PlannerConfig(**recipe.planner)))
+    _load_weighting(built, recipe)
     if recipe.token:
         _BUILT.clear()  # one recipe at a time per process: old banks are dropped
         _BUILT[recipe.token] = built
     return built
+
+
+def _load_weighting(built: Built, recipe: PlanRecipe) -> None:
+    """Load the recipe's weighting state (once per state). An outcome-learning weighting
+    without one plans every problem from an empty posterior, whatever ran before."""
+    state = recipe.weighting_state
+    if state is None and outcome_weighting(built.sampler) is not None:
+        state = {"posterior": {}, "carry_over": False}
+    if state is None:
+        return
+    digest = _digest(state)
+    if digest != built.weighting_digest:
+        built.sampler.weighting.load_state(state)
+        built.weighting_digest = digest
 
 
 def plan_one(
@@ -120,6 +150,9 @@ def plan_one(
             problem=index,
         )
     outcome = ProblemOutcome(index, name, problem_record(index, name, result), transitions)
+    competence = outcome_weighting(built.sampler)
+    if competence is not None:
+        outcome.evidence = competence.problem_evidence()
     if recipe.record_sources:
         in_plan = set(result.plan_attempts) if result.solved else set()
         for i, attempt in enumerate(result.attempts):
@@ -154,12 +187,38 @@ def plan_indices(
     indices: Sequence[int],
     workers: int = 1,
     on_outcome: Callable[[ProblemOutcome], None] | None = None,
+    ledger: EvidenceLedger | None = None,
 ) -> list[ProblemOutcome]:
     """Plan the problems `indices` of a stream, in order of index.
 
     `on_outcome` is called in index order as soon as every earlier problem is done, so a
-    caller can write results as they come (and keep them if interrupted).
+    caller can write results as they come (and keep them if interrupted). With a `ledger`,
+    each chunk is planned from the ledger's posterior at its start, and every problem's
+    evidence is merged into the ledger (in index order) before `on_outcome` sees it.
     """
+    if ledger is None:
+        return _plan_indices(recipe, seed, stream, indices, workers, on_outcome)
+    outcomes: list[ProblemOutcome] = []
+
+    def merge(outcome: ProblemOutcome) -> None:
+        ledger.add(outcome.index, outcome.evidence or {})
+        if on_outcome is not None:
+            on_outcome(outcome)
+
+    for chunk in ledger.chunks(list(indices)):
+        chunk_recipe = replace(recipe, weighting_state=ledger.planning_state())
+        outcomes += _plan_indices(chunk_recipe, seed, stream, chunk, workers, merge)
+    return outcomes
+
+
+def _plan_indices(
+    recipe: PlanRecipe,
+    seed: int,
+    stream: int,
+    indices: Sequence[int],
+    workers: int,
+    on_outcome: Callable[[ProblemOutcome], None] | None,
+) -> list[ProblemOutcome]:
     recipe = recipe.with_token()
     indices = list(indices)
     outcomes: list[ProblemOutcome] = []

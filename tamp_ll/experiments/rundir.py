@@ -154,7 +154,10 @@ def claim(
                     f"(changed: {', '.join(changed[:5]) or 'unknown'})"
                 )
             claim_ = RunClaim(path, str(old["run_id"]), True, fd, old)
-            claim_.set_status("running", resumed_at=time.strftime("%Y-%m-%dT%H:%M:%S"))
+            # The process that writes here now (the killed one's pid is stale).
+            claim_.set_status(
+                "running", pid=os.getpid(), resumed_at=time.strftime("%Y-%m-%dT%H:%M:%S")
+            )
             return claim_
         if resume:
             raise RunDirError(f"resume=true: run dir {path} holds no run to resume")

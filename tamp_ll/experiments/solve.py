@@ -8,7 +8,7 @@ from typing import Any
 
 from omegaconf import DictConfig
 
-from tamp_ll.core.io import write_json_atomic
+from tamp_ll.core.io import outputs_line, write_json_atomic
 from tamp_ll.core.seeding import seed_everything
 from tamp_ll.experiments.common import (
     ConfigError,
@@ -24,11 +24,13 @@ from tamp_ll.experiments.common import (
     plan_problems,
     summarize,
 )
+from tamp_ll.experiments.verify import PLANS_FILE, plan_entry
 from tamp_ll.models.bank import CheckpointError
 from tamp_ll.planning.sesame import SeSamEPlanner
 from tamp_ll.samplers.base import LearnedSampler
 
 log = logging.getLogger(__name__)
+OUTPUTS = ("metrics.jsonl", "plans.jsonl", "summary.json", "plan_*.png", "metrics.csv", "wandb")
 
 
 def make_sampler(cfg: DictConfig, domain: Any) -> Any:
@@ -62,7 +64,7 @@ def validate(cfg: DictConfig) -> None:
 
 
 def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
-    """Plan `num_problems` problems; write metrics.jsonl, summary.json and plan PNGs."""
+    """Plan `num_problems` problems; write metrics.jsonl, plans.jsonl, summary.json, plan PNGs."""
     planner_config = build_planner_config(cfg)
     domain = build_domain(cfg)
     sampler = make_sampler(cfg, domain)
@@ -75,7 +77,16 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
     summary: dict[str, Any] = {}
     status = "success"
     try:
-        with MetricsWriter(ctx.run_dir / "metrics.jsonl", ctx.identity) as writer:
+        with (
+            MetricsWriter(ctx.run_dir / "metrics.jsonl", ctx.identity) as writer,
+            MetricsWriter(ctx.run_dir / PLANS_FILE) as plans,
+        ):
+
+            def store_plan(index: int, task: Any, result: Any) -> None:
+                # experiment=verify re-executes these from their params.
+                if result.solved:
+                    plans.write(plan_entry(index, domain, task, result))
+
             _, images = plan_problems(
                 planner,
                 domain,
@@ -89,6 +100,7 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
                 render_plans=int(cfg.render_plans),
                 desc=f"solve {domain.name}",
                 progress=bool(cfg.progress),
+                on_result=store_plan,
                 records=records,
             )
     except KeyboardInterrupt as exc:
@@ -112,10 +124,11 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
         summary["mean_samples_per_attempted"] or float("nan"),
         summary["samples_per_second"] or float("nan"),
     )
+    log.info("%s", outputs_line(ctx.run_dir, OUTPUTS))
     return summary
 
 
-def _summary(cfg, ctx, domain, sampler, planner, records, images, start) -> dict[str, Any]:  # noqa: ANN001
+def _summary(cfg, ctx, domain, sampler, planner, records, images, start) -> dict[str, Any]:
     summary = summarize(records, time.perf_counter() - start)
     summary.update(
         experiment="solve",

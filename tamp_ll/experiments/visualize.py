@@ -19,7 +19,7 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from tamp_ll.core.interfaces import Domain
-from tamp_ll.core.io import write_json_atomic
+from tamp_ll.core.io import outputs_line, write_json_atomic
 from tamp_ll.core.seeding import problem_rngs, seed_everything
 from tamp_ll.experiments.common import (
     ConfigError,
@@ -204,6 +204,7 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
     }
     write_json_atomic(run_dir / "summary.json", summary)
     log.info("%s: %s; distance %s", domain.name, rates, distance)
+    log.info("%s", outputs_line(run_dir, (figure.name, "summary.json")))
     return summary
 
 

@@ -1,8 +1,8 @@
 """Per-controller aux normalization n_d, estimated by simulation (docs/architecture.md).
 
-States come from uniform-sampler planning on fresh problems (the states at which each
-controller is actually called); each gets uniform params, and n_d is the RMS difference of
-the aux signals between random pairs.
+States come from base-sampler planning on fresh problems (uniform, or hand-crafted where
+the domain has one: the states at which each controller is actually called); each gets
+uniform params, and n_d is the RMS difference of the aux signals between random pairs.
 """
 
 from __future__ import annotations

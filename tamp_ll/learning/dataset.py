@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import zlib
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
@@ -130,6 +131,23 @@ class TransitionDataset:
             raise KeyError(controller)
         return {f: np.concatenate([p[f] for p in parts]) for f in FIELDS}
 
+    def row_ids(self, key: str, field: str = "success") -> np.ndarray:
+        """Stable ids of the rows of `select(key, field)`, one (problem, key hash, rank among
+        the problem's rows of the key) per row: they do not change as later problems arrive."""
+        problems = self.select(key, field)["problem"]
+        ids = np.empty((len(problems), 3), dtype=np.int64)
+        ids[:, 0] = problems
+        ids[:, 1] = zlib.crc32(key.encode())
+        ids[:, 2] = _rank_within(problems)
+        return ids
+
+    def row_ids_generic(self, controller: str, field: str = "success") -> np.ndarray:
+        """`row_ids` of the rows of `select_generic(controller, field)`, in its order."""
+        parts = [self.row_ids(k, field) for k in self.keys_of(controller)]
+        if not parts:
+            raise KeyError(controller)
+        return np.concatenate(parts)
+
     @staticmethod
     def _mask(arrays: dict[str, np.ndarray], field: str) -> np.ndarray:
         if field not in FILTERS:
@@ -160,10 +178,6 @@ class TransitionDataset:
             mask = self._mask(arrays, field)
             out._merged[key] = {f: v[mask] for f, v in arrays.items()}
         return out
-
-    def domain_subset(self, domain: str) -> TransitionDataset:
-        """A dataset holding only one domain's records (keys without any are dropped)."""
-        return self._subset(lambda arrays: arrays["domain"] == domain)
 
     def problems_below(self, limit: int) -> TransitionDataset:
         """A dataset holding the records of problems with index < `limit`."""
@@ -234,6 +248,17 @@ class TransitionDataset:
             first = (str(exc).splitlines() or [type(exc).__name__])[0]
             raise DatasetError(f"corrupt dataset file {path}: {first}") from exc
         return dataset
+
+
+def _rank_within(groups: np.ndarray) -> np.ndarray:
+    """Each row's position among the rows of its group (in the given order)."""
+    order = np.argsort(groups, kind="stable")
+    ordered = groups[order]
+    starts = np.r_[0, np.flatnonzero(ordered[1:] != ordered[:-1]) + 1]
+    sizes = np.diff(np.r_[starts, len(groups)])
+    ranks = np.empty(len(groups), dtype=np.int64)
+    ranks[order] = np.arange(len(groups)) - np.repeat(starts, sizes)
+    return ranks
 
 
 class TransitionStore:

@@ -7,7 +7,8 @@ that cycle (*new*) and of the cycles before (*old*):
 - `retrain`: fresh weights and optimizer, input ranges refitted, on old + new, `epochs`;
 - `replay`: from the previous weights and Adam state, `replay_epochs`; every step sums the
   loss of one minibatch of new and one of old data (1:1 whatever their sizes). A bounded
-  `buffer_size` keeps a reservoir sample of the old data instead of all of it.
+  `buffer_size` keeps a reservoir sample of the old data instead of all of it, run over the
+  rows' stable ids in stream order, so that a row evicted once never returns.
 
 A model that did not exist before is fitted from scratch (on old + new, `epochs`) under every
 strategy. Every DataModule yields pre-batched tensors (no per-sample DataLoader).
@@ -71,11 +72,12 @@ class ReplayDataModule(L.LightningDataModule):
         return self.loader
 
 
-def reservoir_indices(num_rows: int, capacity: int, seed: int, name: str) -> np.ndarray:
+def reservoir_slots(num_rows: int, capacity: int, seed: int, name: str) -> np.ndarray:
     """Which of `num_rows` rows (in stream order) a reservoir of `capacity` holds.
 
     Algorithm R with a generator seeded by (seed, name): a pure function of the row count,
-    so a resumed run rebuilds exactly the buffer an uninterrupted one had.
+    so a resumed run rebuilds exactly the buffer an uninterrupted one had, and the buffer of
+    a longer stream only ever replaces rows of a shorter one's.
     """
     if num_rows <= capacity:
         return np.arange(num_rows)
@@ -88,13 +90,24 @@ def reservoir_indices(num_rows: int, capacity: int, seed: int, name: str) -> np.
     return np.sort(slots)
 
 
+def reservoir_indices(ids: np.ndarray, capacity: int, seed: int, name: str) -> np.ndarray:
+    """Positions of the rows a reservoir of `capacity` holds, the rows given by stable ids
+    (one row of sortable integers each, e.g. `TransitionDataset.row_ids`).
+
+    The reservoir runs over the ids in sorted (stream) order, not over the rows' positions:
+    pooled data is stored by key, so a new key would otherwise shift the old rows.
+    """
+    stream = np.lexsort(ids.T[::-1]) if len(ids) else np.arange(0)
+    return np.sort(stream[reservoir_slots(len(ids), capacity, seed, name)])
+
+
 @dataclass(frozen=True)
 class UpdateStrategy:
     """How a model that already exists is updated from a cycle's new and old data."""
 
     name: ClassVar[str] = ""
     warm_start: ClassVar[bool] = True  # keep weights and Adam state
-    refit_ranges: ClassVar[bool] = False  # refit the input / target ranges
+    refit_ranges: ClassVar[bool] = False  # refit the input / target ranges (new models: always)
     uses_old: ClassVar[bool] = True  # reads the data of earlier cycles
     replay_length: ClassVar[bool] = False  # `replay_epochs` instead of `epochs`
     buffer_size: int | None = None
@@ -111,11 +124,12 @@ class UpdateStrategy:
         """Epochs of an update of an existing model."""
         return replay if self.replay_length else full
 
-    def old_rows(self, num_rows: int, seed: int, name: str) -> np.ndarray:
-        """Indices of the old rows an update sees (all, or a reservoir sample)."""
+    def old_rows(self, ids: np.ndarray, seed: int, name: str) -> np.ndarray:
+        """Positions of the old rows (given by their stable ids) an update sees: all, or a
+        reservoir sample."""
         if self.buffer_size is None:
-            return np.arange(num_rows)
-        return reservoir_indices(num_rows, self.buffer_size, seed, name)
+            return np.arange(len(ids))
+        return reservoir_indices(ids, self.buffer_size, seed, name)
 
     def datamodule(
         self, new: Tensors, old: Tensors | None, batch_size: int, seed: int

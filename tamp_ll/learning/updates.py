@@ -58,8 +58,11 @@ def _select(data: TransitionDataset | None, spec: ModelSpec, key: str, field: st
     return arrays if len(arrays["x"]) else None
 
 
-def _controller_of(data: TransitionDataset, spec: ModelSpec, key: str) -> str:
-    return data.controller_of[key] if spec.pooling == "specialized" else key
+def _row_ids(data: TransitionDataset, spec: ModelSpec, key: str, field: str) -> np.ndarray:
+    """Stable ids of the rows `_select` gives, in its order."""
+    if spec.pooling == "specialized":
+        return data.row_ids(key, field)
+    return data.row_ids_generic(key, field)
 
 
 def aux_target(spec: ModelSpec, arrays: Arrays) -> np.ndarray:
@@ -195,7 +198,6 @@ class _Plan:
     fresh: bool
     new: Arrays
     old: Arrays | None  # None: no old data in this update
-    epochs_full: bool  # `epochs` (True) or the strategy's update length
 
 
 def _plan(
@@ -212,13 +214,15 @@ def _plan(
     assert new_rows is not None
     old_rows = _select(old, spec, key, positives)
     if bank.get(spec.kind, key) is None:
-        return _Plan(True, new_rows, old_rows, True)
+        return _Plan(True, new_rows, old_rows)
     if old_rows is not None and strategy.uses_old:
-        index = strategy.old_rows(len(old_rows["x"]), bank.seed, f"{spec.kind}:{key}")
+        assert old is not None
+        ids = _row_ids(old, spec, key, positives)
+        index = strategy.old_rows(ids, bank.seed, f"{spec.kind}:{key}")
         old_rows = _rows(old_rows, index)
     else:
         old_rows = None
-    return _Plan(not strategy.warm_start, new_rows, old_rows, not strategy.warm_start)
+    return _Plan(not strategy.warm_start, new_rows, old_rows)
 
 
 def _fit_seed(bank: ModelBank, kind: str, key: str, salt: str) -> int:
@@ -255,11 +259,12 @@ def _prepare_diffusion(
             param_high=list(controller.high),
             config=bank.model_config,
         )
+    assert isinstance(model, DiffusionModel)
+    if plan.fresh or strategy.refit_ranges:  # a new model always needs its ranges
         everything = _merge(plan.old, plan.new)
         model.fit_ranges(everything["x"], aux_target(spec, everything))
-    assert isinstance(model, DiffusionModel)
 
-    def tensors(rows: Arrays | None):  # noqa: ANN202 - scaled tensor triple or None
+    def tensors(rows: Arrays | None):  # scaled tensor triple or None
         if rows is None:
             return None
         return model.training_tensors(rows["x"], rows["phi"], aux_target(spec, rows))
@@ -326,18 +331,19 @@ def _prepare_nsrt(
             list(controller.high),
             bank.nsrt_config,
         )
+    assert isinstance(model, NSRTModel)
+    if plan.fresh or strategy.refit_ranges:  # a new model always needs its ranges
         # Input ranges cover the failed samples too: the classifier reads them.
         ranged = [r for r in (plan.old, plan.new, old_neg, new_neg) if r is not None]
         model.fit_ranges(np.concatenate([r["x"] for r in ranged]))
-    assert isinstance(model, NSRTModel)
     per_positive = cfg.max_negatives_per_positive
     new_neg = _negatives(rng, new_neg, _num(plan.new), per_positive)
     old_neg = _negatives(rng, old_neg, _num(plan.old), per_positive)
 
-    def regressor_tensors(rows: Arrays | None):  # noqa: ANN202
+    def regressor_tensors(rows: Arrays | None):
         return None if rows is None else model.regressor_tensors(rows["x"], rows["phi"])
 
-    def classifier_tensors(pos: Arrays | None, neg: Arrays | None):  # noqa: ANN202
+    def classifier_tensors(pos: Arrays | None, neg: Arrays | None):
         parts = [(rows, label) for rows, label in ((pos, 1.0), (neg, 0.0)) if rows is not None]
         if not parts:
             return None

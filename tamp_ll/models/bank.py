@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from tamp_ll.core.interfaces import Domain
+from tamp_ll.core.interfaces import Domain, feature_group_of
 from tamp_ll.core.io import atomic_path
 from tamp_ll.core.keys import controller_key, generic_key
 from tamp_ll.core.structs import GroundOperator
@@ -61,6 +61,8 @@ class ModelSpec:
                 raise ValueError(
                     f"unknown model spec value '{value}' (choose from: {', '.join(options)})"
                 )
+        if self.family == NSRT_KIND and self.aux != "geometric":
+            raise ValueError(f"NSRT models have no aux head (aux '{self.aux}')")
 
     @property
     def kind(self) -> str:
@@ -73,6 +75,28 @@ class ModelSpec:
 SPECIALIZED = ModelSpec("specialized")
 GENERIC = ModelSpec("generic")
 NSRT = ModelSpec("specialized", "nsrt")
+# Every table a bank can hold, by kind: the one map from a checkpoint's table name back to
+# its spec (and so to the network class that rebuilds its models).
+TABLE_SPECS: dict[str, ModelSpec] = {
+    spec.kind: spec
+    for spec in (
+        ModelSpec(pooling, family, aux)
+        for pooling in POOLINGS
+        for family in FAMILIES
+        for aux in AUX_TARGETS
+        if family != NSRT_KIND or aux == "geometric"
+    )
+}
+
+
+def spec_of_kind(kind: str) -> ModelSpec:
+    """The spec of a bank table; an unknown kind raises CheckpointError."""
+    spec = TABLE_SPECS.get(kind)
+    if spec is None:
+        raise CheckpointError(
+            f"unknown bank table kind '{kind}' (choose from: {', '.join(TABLE_SPECS)})"
+        )
+    return spec
 
 
 @dataclass(frozen=True)
@@ -97,6 +121,11 @@ class ControllerSchema:
             int(aux_dim),
         )
 
+    @property
+    def feature_group(self) -> str:
+        """The `features` group the models read (recorded in the feature names)."""
+        return feature_group_of(self.feature_names)
+
     def differences(self, other: ControllerSchema) -> list[str]:
         """Names of the fields that differ."""
         return [f for f in asdict(self) if getattr(self, f) != getattr(other, f)]
@@ -110,7 +139,7 @@ def key_seed(seed: int, name: str) -> int:
 def model_family(kind: str) -> type[nn.Module]:
     """The network class of a bank table (imported here: Lightning is slow to import, and a
     run with a uniform or hand-crafted sampler never needs it)."""
-    if kind == NSRT_KIND:
+    if spec_of_kind(kind).family == NSRT_KIND:
         from tamp_ll.models.nsrt import NSRTModel
 
         return NSRTModel
@@ -208,6 +237,13 @@ class ModelBank:
                 f"(controllers {', '.join(sorted(self.schemas))}), which share no controller "
                 f"with domain {domain.name} ({', '.join(sorted(keys))})"
             )
+        groups = {self.schemas[k].feature_group for k in keys if k in self.schemas}
+        if groups - {domain.feature_group}:
+            raise CheckpointError(
+                f"the bank's models read features={', '.join(sorted(groups))}; this run uses "
+                f"features={domain.feature_group} (train a bank under it, or choose "
+                f"features={min(groups)})"
+            )
         for key, controller in keys.items():
             schema = self.schemas.get(key)
             if schema is None:
@@ -239,7 +275,7 @@ class ModelBank:
     def state(self) -> dict[str, Any]:
         """Everything needed to rebuild the bank, as plain Python and tensors."""
 
-        def pack(model: nn.Module) -> dict[str, Any]:
+        def pack(model: Any) -> dict[str, Any]:  # a DiffusionModel or an NSRTModel
             init = model.init_args if hasattr(model, "init_args") else dict(model.hparams)
             optimizers = _optimizer_states(model)
             return {"init": init, "state_dict": model.state_dict(), "optimizers": optimizers}
@@ -307,13 +343,15 @@ class ModelBank:
     def load(cls, path: str | Path) -> ModelBank:
         """Rebuild a bank from `save`; a missing, corrupt or foreign file raises CheckpointError."""
         path = Path(path)
+        if path.is_dir():
+            raise CheckpointError(f"bank checkpoint {path} is a directory: name its bank.pt")
         if not path.is_file():
             raise CheckpointError(f"bank checkpoint not found: {path}")
         try:
             import torch
 
             state = torch.load(path, map_location="cpu", weights_only=True)
-        except Exception as exc:  # noqa: BLE001 - torch raises many types on bad files
+        except Exception as exc:  # torch raises many types on bad files
             raise CheckpointError(
                 f"corrupt bank checkpoint {path}: not a readable torch file ({type(exc).__name__})"
             ) from exc
@@ -322,12 +360,11 @@ class ModelBank:
 
 def _schema(fields: Mapping[str, Any]) -> ControllerSchema:
     """A schema from its checkpointed fields (lists back to tuples)."""
-    return ControllerSchema(
-        **{f: tuple(v) if isinstance(v, list) else v for f, v in fields.items()}
-    )
+    values: dict[str, Any] = {f: tuple(v) if isinstance(v, list) else v for f, v in fields.items()}
+    return ControllerSchema(**values)
 
 
-def _optimizer_states(model: nn.Module) -> dict[str, Any]:
+def _optimizer_states(model: Any) -> dict[str, Any]:
     """Adam states of a model's trainable parts (None where it was never fitted)."""
     if hasattr(model, "regressor"):  # an NSRTModel: two networks, two optimizers
         return {
@@ -337,7 +374,7 @@ def _optimizer_states(model: nn.Module) -> dict[str, Any]:
     return {"model": getattr(model, "optimizer_state", None)}
 
 
-def _restore_optimizer_states(model: nn.Module, states: Mapping[str, Any]) -> None:
+def _restore_optimizer_states(model: Any, states: Mapping[str, Any]) -> None:
     if hasattr(model, "regressor"):
         model.regressor.optimizer_state = states.get("regressor")
         model.classifier.optimizer_state = states.get("classifier")

@@ -17,6 +17,10 @@ from tamp_ll.models.scaling import as_tensor, fit_range
 class ComponentClassifier(L.LightningModule):
     """MLP over scaled x with dropout; softmax over the component names it was fitted on."""
 
+    # Buffers (`register_buffer`), declared so that the type checker knows them as tensors.
+    x_low: torch.Tensor
+    x_span: torch.Tensor
+
     def __init__(
         self, x_dim: int, components: list[str], hidden_dim: int, dropout: float, lr: float
     ) -> None:

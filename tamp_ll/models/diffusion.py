@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from collections.abc import Callable
+from typing import Any, cast
 
 import lightning as L
 import numpy as np
@@ -50,6 +51,17 @@ class DiffusionModel(L.LightningModule):
     The aux head reads the trunk at (x, clean phi, t = 0) and predicts the aux signals z;
     its error at planning time measures how well the model knows that region.
     """
+
+    # Buffers (`register_buffer`), declared so that the type checker knows them as tensors.
+    betas: torch.Tensor
+    alpha_bar: torch.Tensor
+    param_low: torch.Tensor
+    param_high: torch.Tensor
+    x_low: torch.Tensor
+    x_span: torch.Tensor
+    z_low: torch.Tensor
+    z_span: torch.Tensor
+    is_fitted: torch.Tensor
 
     def __init__(
         self,
@@ -121,7 +133,7 @@ class DiffusionModel(L.LightningModule):
 
     def training_step(self, batch: Batch, batch_idx: int) -> torch.Tensor:
         """Sum of the parts' losses (one part, or old + new under replay)."""
-        return sum(self.part_loss(*part) for part in batch)
+        return cast(torch.Tensor, sum(self.part_loss(*part) for part in batch))
 
     def configure_optimizers(self) -> torch.optim.Optimizer:
         """Adam with PyTorch defaults apart from the learning rate (its state carried over)."""
@@ -175,19 +187,24 @@ class DiffusionModel(L.LightningModule):
         return steps
 
     # ----- sampling -------------------------------------------------------------------
+    @property
+    def first_layer(self) -> nn.Linear:
+        """The trunk's input layer over [scaled x, phi_t, emb(t)]."""
+        return cast(nn.Linear, self.trunk[0])
+
     def time_terms(self) -> torch.Tensor:
         """The first layer's t term at every step 0..T, (T + 1, hidden_dim)."""
-        w_t = self.trunk[0].weight[:, self.x_dim + self.phi_dim :]
+        w_t = self.first_layer.weight[:, self.x_dim + self.phi_dim :]
         steps = torch.arange(self.config.num_diffusion_steps + 1)
         return sinusoidal_embedding(steps, self.time_dim) @ w_t.T
 
-    def _noise_predictor(self, xs: torch.Tensor):  # noqa: ANN202 - closure
+    def _noise_predictor(self, xs: torch.Tensor) -> Callable[[torch.Tensor, int], torch.Tensor]:
         """predict_noise with x fixed: the first layer's x and t terms are computed once.
 
         Same weights and result as `predict_noise`, about 4x faster on a CPU, where the
         reverse process is dominated by per-operation overhead.
         """
-        first = self.trunk[0]
+        first = self.first_layer
         w_x, w_phi, _ = first.weight.split([self.x_dim, self.phi_dim, self.time_dim], dim=1)
         base = xs @ w_x.T + first.bias
         time_terms = self.time_terms()

@@ -12,11 +12,20 @@ import os
 import signal
 import warnings
 from collections.abc import Callable, Iterator, Sequence
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 import torch
 
+from tamp_ll.models.batching import (
+    balanced_batch_sizes,
+    balanced_steps,
+    batch_size_for,
+    steps_per_epoch,
+)
 from tamp_ll.models.config import TrainerSettings
+
+if TYPE_CHECKING:  # Lightning is imported when a model is fitted
+    import lightning as L
 
 ModuleT = TypeVar("ModuleT", bound=torch.nn.Module)
 INTERRUPT_ENV = "TAMP_LL_INTERRUPT"  # test hook: `fit` sends this process SIGINT in a fit
@@ -45,11 +54,11 @@ class PreBatchedLoader:
     def __init__(self, tensors: Tensors, batch_size: int, seed: int) -> None:
         self.num_rows = check_rows(tensors)
         self.tensors = tensors
-        self.batch_size = max(1, min(batch_size, self.num_rows))
+        self.batch_size = batch_size_for(self.num_rows, batch_size)
         self.generator = torch.Generator().manual_seed(seed)
 
     def __len__(self) -> int:
-        return -(-self.num_rows // self.batch_size)
+        return steps_per_epoch(self.num_rows, self.batch_size)
 
     def batches(self) -> Iterator[Tensors]:
         """One epoch of batches of this set alone."""
@@ -63,32 +72,18 @@ class PreBatchedLoader:
             yield (part,)
 
 
-def balanced_batch_sizes(num_a: int, num_b: int, batch_size: int) -> tuple[int, int]:
-    """Batch sizes for two sets so both give the same number of batches per epoch.
-
-    The larger set gets `batch_size`, the smaller `batch_size * min / max` (the larger one's
-    batch doubles until the smaller one's is at least 1), so every step weighs both sets 1:1
-    whatever their sizes.
-    """
-    large, small = max(num_a, num_b), min(num_a, num_b)
-    big = batch_size
-    while big * small // large < 1:
-        big *= 2
-    big = min(big, large)
-    little = max(1, min(small, big * small // large))
-    return (big, little) if num_a >= num_b else (little, big)
-
-
 class BalancedLoader:
     """Each step yields one minibatch of each of two sets: (old part, new part)."""
 
     def __init__(self, old: Tensors, new: Tensors, batch_size: int, seed: int) -> None:
-        old_size, new_size = balanced_batch_sizes(check_rows(old), check_rows(new), batch_size)
+        num_old, num_new = check_rows(old), check_rows(new)
+        old_size, new_size = balanced_batch_sizes(num_old, num_new, batch_size)
         self.old = PreBatchedLoader(old, old_size, seed)
         self.new = PreBatchedLoader(new, new_size, seed + 1)
+        self.steps, _ = balanced_steps(num_old, num_new, batch_size)
 
     def __len__(self) -> int:
-        return max(len(self.old), len(self.new))
+        return self.steps
 
     def __iter__(self) -> Iterator[Batch]:
         old_batches, new_batches = self.old.batches(), self.new.batches()
@@ -121,7 +116,7 @@ def _quiet_lightning() -> None:
 
 
 def fit_module(
-    module: torch.nn.Module,
+    module: L.LightningModule,
     datamodule: Any,
     epochs: int,
     seed: int,
@@ -143,7 +138,7 @@ def fit_module(
         max_epochs=epochs,
         accelerator=settings.accelerator,
         devices=settings.devices,
-        precision=settings.precision,
+        precision=cast(Any, settings.precision),  # one of Lightning's, checked in TrainerSettings
         logger=False,
         enable_checkpointing=False,
         enable_progress_bar=False,

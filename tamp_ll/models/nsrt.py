@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import lightning as L
 import numpy as np
@@ -25,20 +25,25 @@ def mlp(inputs: int, outputs: int, hidden: int, layers: int) -> nn.Sequential:
     return nn.Sequential(*modules)
 
 
-def _adam_with_state(self: L.LightningModule) -> torch.optim.Optimizer:
-    """Adam, continuing from the state of the previous fit when there is one."""
-    optimizer = torch.optim.Adam(self.parameters(), lr=self.config.learning_rate)
-    if getattr(self, "optimizer_state", None) is not None:
-        optimizer.load_state_dict(self.optimizer_state)
-    return optimizer
+class _WarmStartedNet(L.LightningModule):
+    """A network whose Adam continues from the state of its previous fit."""
+
+    config: NSRTConfig
+    optimizer_state: dict[str, Any] | None
+
+    def configure_optimizers(self) -> torch.optim.Optimizer:
+        """Adam, continuing from the state of the previous fit when there is one."""
+        optimizer = torch.optim.Adam(self.parameters(), lr=self.config.learning_rate)
+        if self.optimizer_state is not None:
+            optimizer.load_state_dict(self.optimizer_state)
+        return optimizer
+
+    def on_train_end(self) -> None:
+        """Keep Adam's moments for the next warm-started fit."""
+        self.optimizer_state = self.trainer.optimizers[0].state_dict()
 
 
-def _keep_optimizer_state(self: L.LightningModule) -> None:
-    """Keep Adam's moments for the next warm-started fit."""
-    self.optimizer_state = self.trainer.optimizers[0].state_dict()
-
-
-class GaussianRegressor(L.LightningModule):
+class GaussianRegressor(_WarmStartedNet):
     """x -> mean and diagonal log-variance of scaled params, trained by Gaussian NLL."""
 
     def __init__(self, x_dim: int, phi_dim: int, config: NSRTConfig) -> None:
@@ -61,14 +66,13 @@ class GaussianRegressor(L.LightningModule):
 
     def training_step(self, batch: Batch, batch_idx: int) -> torch.Tensor:
         """Sum of the parts' losses."""
-        return sum(self.part_loss(*part) for part in batch)
-
-    configure_optimizers = _adam_with_state
-    on_train_end = _keep_optimizer_state
+        return cast(torch.Tensor, sum(self.part_loss(*part) for part in batch))
 
 
-class BinaryClassifier(L.LightningModule):
+class BinaryClassifier(_WarmStartedNet):
     """(x, phi) -> logit of "this sample succeeds", class-balanced BCE."""
+
+    pos_weight: torch.Tensor  # a buffer
 
     def __init__(self, input_dim: int, config: NSRTConfig, pos_weight: float = 1.0) -> None:
         super().__init__()
@@ -89,14 +93,19 @@ class BinaryClassifier(L.LightningModule):
 
     def training_step(self, batch: Batch, batch_idx: int) -> torch.Tensor:
         """Sum of the parts' losses."""
-        return sum(self.part_loss(*part) for part in batch)
-
-    configure_optimizers = _adam_with_state
-    on_train_end = _keep_optimizer_state
+        return cast(torch.Tensor, sum(self.part_loss(*part) for part in batch))
 
 
 class NSRTModel(nn.Module):
     """Regressor proposals filtered by the classifier, by rejection within the box."""
+
+    # Buffers (`register_buffer`), declared so that the type checker knows them as tensors.
+    param_low: torch.Tensor
+    param_high: torch.Tensor
+    x_low: torch.Tensor
+    x_span: torch.Tensor
+    is_fitted: torch.Tensor
+    has_classifier: torch.Tensor
 
     def __init__(
         self,

@@ -23,12 +23,13 @@ from __future__ import annotations
 
 import math
 import weakref
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 import torch
+from torch import nn
 
 if TYPE_CHECKING:
     from tamp_ll.models.bank import ModelBank
@@ -147,7 +148,9 @@ class NumpyDenoiser:
             return np.ascontiguousarray(torch.stack(tensors).detach().numpy(), dtype=np.float32)
 
         with torch.no_grad():
-            layers = [[m.trunk[i] for i in range(0, len(m.trunk), 2)] for m in models]
+            layers = [
+                [cast(nn.Linear, m.trunk[i]) for i in range(0, len(m.trunk), 2)] for m in models
+            ]
             splits = [
                 lay[0].weight.split([m.x_dim, m.phi_dim, m.time_dim], dim=1)
                 for m, lay in zip(models, layers, strict=True)
@@ -236,7 +239,7 @@ class NumpyDenoiser:
         times = [c.t for c in steps] + [0]  # the aux head reads t = 0
         if base.shape[1] == 1:
             summed = base[:, None] + self.time_terms[:, times, None, :]  # (m, k + 1, 1, H)
-            first_terms = [(summed[:, i],) for i in range(len(times))]
+            first_terms: list[tuple[np.ndarray, ...]] = [(summed[:, i],) for i in range(len(times))]
         else:
             first_terms = [(base, self.time_terms[:, t, None, :]) for t in times]
         buffers = [
@@ -245,15 +248,17 @@ class NumpyDenoiser:
         views = [_as_tensor(b) for b in buffers]
         noise = np.empty((m, num, self.phi_dim), np.float32)
         noise_views = [_as_tensor(noise[j]) for j in range(m)]
+        product: Callable[..., np.ndarray] = np.matmul
         if num > NUMPY_PRODUCT_ROWS:  # NumPy's BLAS would start threads: every product in torch
 
-            def product(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+            def torch_product(
+                a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None
+            ) -> np.ndarray:
                 target = None if out is None else _as_tensor(out)
                 left = _as_tensor(np.ascontiguousarray(a))
                 return torch.bmm(left, _as_tensor(b), out=target).numpy()
 
-        else:
-            product = np.matmul
+            product = torch_product
 
         w_phi = _as_tensor(self.w_phi)
 
@@ -382,8 +387,9 @@ def apply_sampling_settings(bank: ModelBank, model_config: Mapping[str, Any]) ->
     merged = {**bank.model_config, **settings}
     config = type(bank.config).from_dict(merged)  # validated against the stored T
     for _, _, model in bank.models():
-        if hasattr(model, "set_sampling"):
-            model.set_sampling(**settings)
+        set_sampling = getattr(model, "set_sampling", None)  # diffusion models only
+        if set_sampling is not None:
+            set_sampling(**settings)
     bank.model_config = merged
     bank.config = config
     return settings

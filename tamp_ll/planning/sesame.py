@@ -8,8 +8,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from tamp_ll.core.interfaces import Domain, Sampler
-from tamp_ll.core.structs import GroundOperator, Skeleton, State, Task
+from tamp_ll.core.interfaces import Domain, SampleOutcome, Sampler
+from tamp_ll.core.structs import GroundAtom, GroundOperator, Skeleton, State, Task
 from tamp_ll.planning.skeletons import SkeletonCache, SkeletonGenerator
 from tamp_ll.planning.task_planners import TASK_PLANNERS, TaskPlanner, make_task_planner
 
@@ -20,12 +20,15 @@ class PlannerConfigError(ValueError):
 
 @dataclass(frozen=True)
 class PlannerConfig:
-    """Sample budgets and the skeleton backend."""
+    """Sample budgets, the step check and the skeleton backend."""
 
     max_samples_total: int | None = 10_000  # B; None = unbounded
     max_samples_per_step: int = 100  # M
     max_skeletons: int = 1  # N
     task_planner: str = "pyperplan"
+    # A step must reach every atom the skeleton predicts there (predicators'
+    # `sesame_check_expected_atoms`), not only its add effects.
+    check_expected_atoms: bool = False
 
     def __post_init__(self) -> None:
         budget, per_step = self.max_samples_total, self.max_samples_per_step
@@ -45,6 +48,11 @@ class PlannerConfig:
         if not isinstance(self.max_skeletons, int) or self.max_skeletons <= 0:
             raise PlannerConfigError(
                 f"planner.max_skeletons must be a positive integer, got {self.max_skeletons}"
+            )
+        if not isinstance(self.check_expected_atoms, bool):
+            raise PlannerConfigError(
+                "planner.check_expected_atoms must be true or false, "
+                f"got {self.check_expected_atoms!r}"
             )
         if self.task_planner not in TASK_PLANNERS:
             raise PlannerConfigError(
@@ -204,6 +212,7 @@ class SeSamEPlanner:
 
         solved = outcome is not None
         states, params, chosen = outcome if outcome is not None else ([], [], [])
+        sampler.observe_plan(chosen)
         counted = search.spent if solved or budget is None else budget
         timings = Timings(
             task_planning_s=search.task_planning,
@@ -248,20 +257,31 @@ class SeSamEPlanner:
         if n == 0:
             solved = task.goal <= self.domain.abstract(task.init)
             return (([task.init], [], []), "") if solved else (None, "unreachable_goal")
+        expected = (
+            self._expected_atoms(task, skeleton) if self.config.check_expected_atoms else None
+        )
         i = 0
         while i < n:
             if budget is not None and search.spent >= budget:
                 return None, "budget"
             op = skeleton[i]
+            left = None if budget is None else budget - search.spent
             t0 = time.perf_counter()
-            raw, source, cost = sampler.sample_with_cost(states[i], op, rng)
+            raw, source, cost = sampler.sample_with_cost(states[i], op, rng, max_cost=left)
             t1 = time.perf_counter()
+            if left is not None and cost > left:
+                # A call that would cross B ends the search: it is neither simulated nor
+                # counted, so no record is charged more than B (a failure counts B).
+                search.sampling += t1 - t0
+                return None, "budget"
             params = op.controller.clip(raw)
             next_state = self.domain.step(states[i], op, params)
-            valid = next_state is not None and self._passes(next_state, op, task, i == n - 1)
+            required = op.add_effects if expected is None else expected[i + 1]
+            valid = next_state is not None and self._passes(next_state, required, task, i == n - 1)
             search.sampling += t1 - t0
             search.simulation += time.perf_counter() - t1
             search.spent += cost
+            sampler.observe(SampleOutcome(op, source, valid, cost))  # only counted calls
             counts[i] += 1
             attempts.append(
                 SampleAttempt(skeleton_index, i, op, states[i], params, source, valid, cost)
@@ -285,6 +305,16 @@ class SeSamEPlanner:
                 i -= 1
         return (states, chosen_params, chosen_attempts), ""
 
-    def _passes(self, state: State, op: GroundOperator, task: Task, last: bool) -> bool:
+    def _passes(
+        self, state: State, required: frozenset[GroundAtom], task: Task, last: bool
+    ) -> bool:
         atoms = self.domain.abstract(state)
-        return op.add_effects <= atoms and (not last or task.goal <= atoms)
+        return required <= atoms and (not last or task.goal <= atoms)
+
+    def _expected_atoms(self, task: Task, skeleton: Skeleton) -> list[frozenset[GroundAtom]]:
+        """The abstract states the skeleton predicts: the initial atoms, then each step's
+        delete and add effects applied in turn."""
+        atoms = [self.domain.abstract(task.init)]
+        for op in skeleton:
+            atoms.append((atoms[-1] - op.delete_effects) | op.add_effects)
+        return atoms

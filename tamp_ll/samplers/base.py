@@ -142,20 +142,17 @@ class CandidateCache:
 
         self.reverse_passes += len(models)
         self.candidates_drawn += len(models) * self.batch_size
-        if all(isinstance(m, DiffusionModel) for m in models):
-            numpy_backend = all(m.config.sampling_backend == "numpy" for m in models)
-            if len(models) > 1 and numpy_backend and stackable(models):
-                self.joint_passes += 1
-                return draw_candidates_jointly(models, x, self.batch_size, generators)
-            return [
-                m.draw_candidates(x, self.batch_size, g)
-                for m, g in zip(models, generators, strict=True)
-            ]
-        batches = []
-        for model, generator in zip(models, generators, strict=True):  # duck-typed models
-            params = model.sample(np.repeat(x[None, :], self.batch_size, axis=0), generator)
-            batches.append((params, model.predict_aux(x, params)))
-        return batches
+        joint = (
+            len(models) > 1
+            and all(isinstance(m, DiffusionModel) for m in models)
+            and all(m.config.sampling_backend == "numpy" for m in models)
+            and stackable(models)
+        )
+        if joint:
+            self.joint_passes += 1
+            return draw_candidates_jointly(models, x, self.batch_size, generators)
+        pairs = zip(models, generators, strict=True)
+        return [m.draw_candidates(x, self.batch_size, g) for m, g in pairs]
 
 
 class LearnedSampler(CostedSampler):
@@ -248,10 +245,14 @@ class LearnedSampler(CostedSampler):
         return x
 
     def base_draw(
-        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+        self,
+        state: State,
+        ground_op: GroundOperator,
+        rng: np.random.Generator,
+        max_cost: int | None = None,
     ) -> tuple[np.ndarray, str, int]:
-        """A draw of the base sampler (its internal tries counted)."""
-        return self.base.sample_with_cost(state, ground_op, rng)
+        """A draw of the base sampler (its internal tries counted, at most `max_cost`)."""
+        return self.base.sample_with_cost(state, ground_op, rng, max_cost)
 
     def describe(self) -> dict[str, Any]:
         """Method, models and base sampler, for logs."""

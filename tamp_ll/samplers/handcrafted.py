@@ -17,9 +17,14 @@ class HandcraftedDomain(Protocol):
     """A domain that proposes parameters itself, as prior work's hand-written samplers do."""
 
     def handcrafted_draw(
-        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+        self,
+        state: State,
+        ground_op: GroundOperator,
+        rng: np.random.Generator,
+        max_tries: int | None = None,
     ) -> tuple[np.ndarray, int]:
-        """(params, internal tries): every try, rejected ones included, counts as a sample."""
+        """(params, internal tries <= `max_tries`): every try, rejected ones included, counts
+        as a sample."""
         ...
 
 
@@ -34,8 +39,12 @@ class HandcraftedSampler(CostedSampler):
         self.domain = domain
 
     def sample_with_cost(
-        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+        self,
+        state: State,
+        ground_op: GroundOperator,
+        rng: np.random.Generator,
+        max_cost: int | None = None,
     ) -> tuple[np.ndarray, str, int]:
-        """The domain's proposal and how many tries it took."""
-        params, tries = self.domain.handcrafted_draw(state, ground_op, rng)
+        """The domain's proposal and how many tries it took (at most `max_cost`)."""
+        params, tries = self.domain.handcrafted_draw(state, ground_op, rng, max_cost)
         return np.asarray(params, dtype=float), self.source, int(tries)

@@ -48,14 +48,18 @@ class DiffusionSampler(LearnedSampler):
         return generic_key(self.domain, ground_op)
 
     def sample_with_cost(
-        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+        self,
+        state: State,
+        ground_op: GroundOperator,
+        rng: np.random.Generator,
+        max_cost: int | None = None,
     ) -> tuple[np.ndarray, str, int]:
         """A cached candidate of the operator's model, or a base draw while it has none."""
         bank = self.require_bank()
         key = self.model_key(ground_op)
         model = bank.get(self.spec.kind, key)
         if model is None:
-            return self.base_draw(state, ground_op, rng)
+            return self.base_draw(state, ground_op, rng, max_cost)
         x = self.domain.features(state, ground_op.objects)
         params, _ = self.cache.draw(self.spec.kind, key, model, x, rng)
         return params, self.spec.pooling, 1
@@ -69,12 +73,16 @@ class NSRTSampler(LearnedSampler):
         return (NSRT,)
 
     def sample_with_cost(
-        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+        self,
+        state: State,
+        ground_op: GroundOperator,
+        rng: np.random.Generator,
+        max_cost: int | None = None,
     ) -> tuple[np.ndarray, str, int]:
         """An accepted proposal of the operator's model, or a base draw while it has none."""
         bank = self.require_bank()
         model = bank.get(NSRT.kind, specialized_key(self.domain, ground_op))
         if model is None:
-            return self.base_draw(state, ground_op, rng)
+            return self.base_draw(state, ground_op, rng, max_cost)
         x = self.domain.features(state, ground_op.objects)
         return model.sample(x, rng)[0], NSRT_SOURCE, 1

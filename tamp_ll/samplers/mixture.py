@@ -3,17 +3,19 @@
 from __future__ import annotations
 
 from bisect import bisect_right
+from collections.abc import Sequence
 from dataclasses import dataclass
 from itertools import accumulate
 from typing import Any
 
 import numpy as np
 
-from tamp_ll.core.interfaces import Domain
+from tamp_ll.core.interfaces import Domain, SampleOutcome
 from tamp_ll.core.keys import controller_key, generic_key, specialized_key
 from tamp_ll.core.structs import GroundOperator, State
 from tamp_ll.models.bank import GENERIC, SPECIALIZED, CheckpointError, ModelBank, ModelSpec
 from tamp_ll.samplers.base import LearnedSampler
+from tamp_ll.samplers.competence import entry_key, outcome_weighting
 from tamp_ll.samplers.weighting import (
     MIXTURE_EPS,
     Candidate,
@@ -23,7 +25,8 @@ from tamp_ll.samplers.weighting import (
     uniform_error,
 )
 
-# An untrained specialized model (a type never seen): fixed 0.5 generic + 0.5 base.
+# An untrained specialized model (a type never seen): fixed 0.5 generic + 0.5 base (the
+# paper's rule; the competence weighting decides these calls from its evidence instead).
 UNKNOWN_TYPE_GENERIC_WEIGHT = 0.5
 
 
@@ -42,6 +45,7 @@ class _OperatorPlan:
     geometric: bool  # the paper's weighting: computed inline from batch-scored errors
     base_inverse: float  # 1 / (sqrt(D) + eps)
     candidates: int  # candidates each learned component proposes per call
+    entries: list[str]  # competence evidence key of each of `names`
 
 
 def choose_index(weights: list[float], rng: np.random.Generator) -> int:
@@ -61,7 +65,9 @@ class MixtureSampler(LearnedSampler):
     Per call each trained learned component proposes one candidate; the weighting turns the
     candidates into weights (the base sampler always a component) and the chosen
     component's candidate is returned (the base draws a fresh sample). With no specialized
-    model for the operator's types the weights are fixed: 0.5 generic, 0.5 base.
+    model for the operator's types the weights are fixed: 0.5 generic, 0.5 base. A weighting
+    that learns from the planner's outcomes (competence) decides every call itself, and
+    the planner's outcomes are forwarded to it (`observe`, `observe_plan`).
     """
 
     def __init__(
@@ -114,12 +120,19 @@ class MixtureSampler(LearnedSampler):
                 )
 
     def sample_with_cost(
-        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+        self,
+        state: State,
+        ground_op: GroundOperator,
+        rng: np.random.Generator,
+        max_cost: int | None = None,
     ) -> tuple[np.ndarray, str, int]:
         """Params, the component that produced them and the samples spent."""
         plan = self._plan(ground_op)
         x = self.state_features(state, ground_op)
         base = plan.base
+        competence = outcome_weighting(self)
+        if competence is not None:
+            return self._competence_draw(plan, competence, state, ground_op, x, rng, max_cost)
         if not plan.has_specialized:
             generic = plan.models[GENERIC.pooling]
             if generic is not None and rng.random() < UNKNOWN_TYPE_GENERIC_WEIGHT:
@@ -129,7 +142,7 @@ class MixtureSampler(LearnedSampler):
             self.last_weights = (
                 {GENERIC.pooling: 0.5, base: 0.5} if generic is not None else {base: 1.0}
             )
-            return self.base_draw(state, ground_op, rng)
+            return self.base_draw(state, ground_op, rng, max_cost)
         # One candidate per trained component; their batches refill in one joint pass, and
         # where the weighting can, every fresh candidate is scored there in one vectorized go.
         weighting, norm = self.weighting, plan.norm
@@ -162,11 +175,61 @@ class MixtureSampler(LearnedSampler):
             shares = [weights[n] for n in names]
         choice = names[choose_index(shares, rng)]
         if choice == base:
-            return self.base_draw(state, ground_op, rng)
+            return self.base_draw(state, ground_op, rng, max_cost)
         position = plan.names.index(choice) - 1
         if self.reuse_unchosen:
             self.cache.consume(*plan.keys[choice], x)
         return drawn[position][0], choice, 1
+
+    def _competence_draw(
+        self,
+        plan: _OperatorPlan,
+        competence: Any,
+        state: State,
+        ground_op: GroundOperator,
+        x: np.ndarray,
+        rng: np.random.Generator,
+        max_cost: int | None,
+    ) -> tuple[np.ndarray, str, int]:
+        """The competence weighting's choice; only the chosen component draws a candidate,
+        unless the geometric weights of every candidate are combined in."""
+        names, geometric, drawn = plan.names, None, None
+        if competence.combine_geometric and plan.requests and plan.norm is not None:
+            domain, norm = self.domain, plan.norm
+
+            def scorer(params: np.ndarray, predicted: np.ndarray) -> np.ndarray | None:
+                return competence.batch_errors(domain, state, ground_op, params, predicted, norm)
+
+            drawn = self.cache.draw_each(plan.requests, x, rng, scorer, not self.reuse_unchosen)
+            inverse = [plan.base_inverse] + [1.0 / (e + MIXTURE_EPS) for _, _, e in drawn]
+            geometric = [v / sum(inverse) for v in inverse]
+        shares = competence.shares(plan.entries, rng, geometric)
+        self.last_weights = dict(zip(names, shares, strict=True))
+        choice = names[choose_index(shares, rng)] if len(names) > 1 else plan.base
+        if choice == plan.base:
+            return self.base_draw(state, ground_op, rng, max_cost)
+        position = names.index(choice) - 1
+        if drawn is None:
+            kind, key, model = plan.requests[position]
+            return self.cache.draw(kind, key, model, x, rng)[0], choice, 1
+        if self.reuse_unchosen:
+            self.cache.consume(*plan.keys[choice], x)
+        return drawn[position][0], choice, 1
+
+    def observe(self, outcome: SampleOutcome) -> None:
+        """Pass a counted call's outcome to an outcome-learning weighting (competence)."""
+        competence = outcome_weighting(self)
+        if competence is None:
+            return
+        plan = self._plans[id(outcome.ground_op)]
+        entry = plan.entries[plan.names.index(outcome.source)]
+        competence.observe(entry, outcome.passed, outcome.cost)
+
+    def observe_plan(self, plan_calls: Sequence[int]) -> None:
+        """Credit the returned plan's calls to an outcome-learning weighting."""
+        competence = outcome_weighting(self)
+        if competence is not None:
+            competence.observe_plan(plan_calls)
 
     def _plan(self, ground_op: GroundOperator) -> _OperatorPlan:
         """The tables, models and norm that serve an operator, kept for the problem."""
@@ -184,19 +247,28 @@ class MixtureSampler(LearnedSampler):
         trained = [name for name, model in models.items() if model is not None]
         norm = bank.norm_for(self.domain.name, controller + self.weighting.norm_suffix)
         base = self.base.source if hasattr(self.base, "source") else "base"
-        geometric = type(self.weighting) is GeometricWeighting and norm is not None
+        geometric = norm is not None and (
+            type(self.weighting) is GeometricWeighting
+            or bool(getattr(self.weighting, "combine_geometric", False))
+        )
+        typed = keys[SPECIALIZED.pooling][1]
+        names = [base, *trained]
+        entries = [entry_key(self.domain.name, typed, base, "")] + [
+            entry_key(self.domain.name, typed, name, ":".join(keys[name])) for name in trained
+        ]
         plan = _OperatorPlan(
             ground_op=ground_op,
             keys=keys,
             models=models,
             has_specialized=models[SPECIALIZED.pooling] is not None,
             requests=[(*keys[name], models[name]) for name in trained],
-            names=[base, *trained],
+            names=names,
             base=base,
             norm=norm,
             geometric=geometric,
             base_inverse=(1.0 / (uniform_error(len(norm)) + MIXTURE_EPS) if geometric else 0.0),
             candidates=int(getattr(self.weighting, "candidates_per_component", 1)),
+            entries=entries,
         )
         self._plans[id(ground_op)] = plan
         return plan
@@ -205,6 +277,9 @@ class MixtureSampler(LearnedSampler):
         """Drop cached candidates and operator keys (those of the previous problem)."""
         super().reset()
         self._plans.clear()
+        competence = outcome_weighting(self)
+        if competence is not None:
+            competence.reset()
 
     def describe(self) -> dict[str, object]:
         """Method, models, base sampler and weighting, for logs."""

@@ -90,6 +90,7 @@ class Weighting(ABC):
     norm_suffix = ""  # ... this one: `<controller key><suffix>`
     needs_reference = False  # fitted on an earlier run on the same problems (offline study)
     reference: str | None = None  # that run's eval_samplers entry (None: `<sampler>@uniform`)
+    learns_from_outcomes = False  # reads the planner's outcomes (samplers/competence.py)
 
     def fit_reference(self, data: ReferenceData) -> None:  # noqa: B027 - optional hook
         """Fit on what an earlier run with another weighting did (proportional, classifier)."""

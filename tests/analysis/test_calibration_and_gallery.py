@@ -30,7 +30,8 @@ def test_table_rows_in_planar_order_with_band_flags(tmp_path, capsys):
     write_summary(tmp_path / "5_suitcase", "unpacking_suitcase", 1.0, 238.0, 0.33, 2129.0)
     calibration.main([str(tmp_path)])
     lines = capsys.readouterr().out.strip().splitlines()
-    assert lines[0].startswith("| domain |") and len(lines) == 8
+    assert lines[0].startswith("| domain |") and len(lines) == 9
+    assert lines[8] == f"table of 6 runs under {tmp_path} (their summary.json); nothing written"
     assert lines[2] == "| books | 50 | 88% | 1,878 | 0.240 | - | yes |"
     assert lines[3] == "| sticks | 50 | 80% | 3,887 | 0.610 | - | yes |"
     assert lines[4] == "| blocks | 50 | 99% | 120 | 0.100 | - | no |"

@@ -17,14 +17,32 @@ PAPER = Protocol()
     "strategy, fresh, old, new, expected",
     [
         ("replay", True, 0, 600, (2000, 512)),  # fresh: model.epochs over all rows
-        ("replay", False, 1000, 100, (200, 564)),  # larger set: 2 batches; 512 + 512 / 10
+        ("replay", False, 1000, 100, (200, 563)),  # larger set: 2 batches; 512 + 512 // 10
         ("replay", False, 300, 100, (100, 400)),  # one step holds both sets
+        ("replay", False, 5000, 3, (300, 2049)),  # the large batch doubles to 2048: 3 steps
+        ("replay", False, 0, 100, (100, 100)),  # no old data: the new data alone
         ("finetune", False, 5000, 100, (1000, 100)),  # new rows only
         ("retrain", False, 900, 200, (3000, 512)),  # everything, from scratch
     ],
 )
 def test_steps_per_update(strategy, fresh, old, new, expected):
     assert steps_per_update(strategy, fresh, old, new, PAPER) == expected
+
+
+@pytest.mark.parametrize("old, new", [(5000, 3), (1000, 100), (300, 100), (3, 700), (513, 1)])
+def test_replay_steps_are_the_ones_the_loader_takes(old, new):
+    import torch
+
+    from tamp_ll.models.fitting import BalancedLoader
+
+    def rows(n):
+        return (torch.zeros(n, 1),)
+
+    loader = BalancedLoader(rows(old), rows(new), PAPER.batch_size, seed=0)
+    steps, rows_per_step = steps_per_update("replay", False, old, new, PAPER)
+    batches = list(loader)
+    assert steps == PAPER.replay_epochs * len(batches)
+    assert rows_per_step == batches[0][0][0].shape[0] + batches[0][1][0].shape[0]
 
 
 def test_makespan_puts_the_longest_fits_first_on_the_least_loaded_worker():

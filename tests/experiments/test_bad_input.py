@@ -12,7 +12,10 @@ from pathlib import Path
 
 import pytest
 
+from tamp_ll.config.loading import typed_node
+from tamp_ll.domains.registry import household_domain_options
 from tamp_ll.experiments import launch
+from tamp_ll.experiments.common import build_sampler, load_domain
 from tamp_ll.models.bank import ControllerSchema, ModelBank
 
 REPO = Path(__file__).resolve().parents[2]
@@ -54,7 +57,12 @@ def files(tmp_path_factory) -> dict[str, Path]:
     books_bank.register("books", "NavigateTo", schema)
     books_bank.save(folder / "books_bank.pt")
     (folder / "a_file").write_text("not a directory")
-    return {"corrupt": corrupt, "books_bank": folder / "books_bank.pt", "file": folder / "a_file"}
+    return {
+        "corrupt": corrupt,
+        "books_bank": folder / "books_bank.pt",
+        "file": folder / "a_file",
+        "dir": folder,
+    }
 
 
 CASES = [
@@ -107,6 +115,23 @@ CASES = [
     (["experiment=offline", "offline.eval_samplers=[uniform,nosuch]"], "unknown sampler"),
     (["experiment=offline", "offline.eval_samplers=[uniform,uniform]"], "twice"),
     (["experiment=offline", "offline.eval_samplers=[]"], "empty"),
+    # Settings without a schema are typed by their constructor's annotations.
+    (["sampler=mixture", "sampler.reuse_unchosen=maybe"], "sampler.reuse_unchosen must be true"),
+    (["sampler=mixture", "sampler.weighting=bogus"], "choose one with sampler/weighting=<name>"),
+    (["domain.object_width=5"], "domain.object_width must be a list, got 5"),
+    (["domain=suite_2d", "domain.members.cups.object_gap=[1]"], "members.cups.object_gap"),
+    (["strategy.buffer_size=abc"], "strategy.buffer_size must be an integer"),
+    (["sampler=mixture", "sampler.checkpoint={dir}"], "is a directory: name its bank.pt"),
+    (["num_problems=inf"], "num_problems must be an integer, got inf"),
+    (["num_problems=nan"], "num_problems must be an integer, got nan"),
+    (["num_problems=1e12"], "num_problems must be an integer, got 1e12"),
+    (["progress=maybe"], "progress must be true or false, got maybe"),
+    (["num_problems=99999999999999999999999"], "integers must fit in 64 bits"),
+    (["aux_norm.cache_dir=/proc/nope"], "aux_norm.cache_dir=/proc/nope is not writable"),
+    (["aux_norm.cache_dir={file}/x"], "is not a directory"),
+    (["domain.num_objects=[1000,1000]"], "do not fit in the room; at most 146 do"),
+    (["domain=household/bogus"], ", ".join(household_domain_options())),
+    (["domain=household/unpacking_suitcase", "domain.room_width=5"], "domain.room_width"),
 ]
 
 
@@ -177,6 +202,72 @@ def test_a_bad_job_in_a_sweep_stops_the_sweep_before_any_job_runs(capsys, tmp_pa
     assert not sweep.exists()
 
 
+def test_empty_run_and_sweep_dirs_are_refused(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # an empty dir would be the current one
+    code, lines = run_in_process(["experiment=solve", *FAST, "hydra.run.dir="], capsys)
+    assert code == 2 and lines == [
+        "error: hydra.run.dir is empty: name a directory (or leave it out for the default)"
+    ]
+    code, lines = run_in_process(["-m", "experiment=solve", "seed=0,1", "hydra.sweep.dir="], capsys)
+    assert code == 2 and len(lines) == 1 and "hydra.sweep.dir is empty" in lines[0]
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_run_dir_name_too_long_leaves_no_parent_behind(capsys, tmp_path):
+    target = tmp_path / "made" / "for" / ("x" * 300)
+    code, lines = run_in_process(["experiment=solve", *FAST, f"hydra.run.dir={target}"], capsys)
+    assert code == 2 and len(lines) == 1 and "cannot create run dir" in lines[0]
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_joblib_sweep_without_workers_is_refused_before_it_starts(capsys, tmp_path):
+    sweep = tmp_path / "sweep"
+    argv = ["-m", "experiment=solve", *FAST, "hydra/launcher=joblib", "hydra.launcher.n_jobs=0"]
+    code, lines = run_in_process([*argv, "seed=0,1", f"hydra.sweep.dir={sweep}"], capsys)
+    assert code == 2 and len(lines) == 1
+    assert "hydra.launcher.n_jobs must be a non-zero integer" in lines[0]
+    assert not sweep.exists()
+
+
+def test_sweep_jobs_follow_hydras_order_without_its_internals():
+    line = launch.parse_command_line(["-m", "seed=0,1", "domain=books,cups", "seed=2,3"])
+    assert launch.sweep_jobs(line) == [
+        ["seed=2", "domain=books"],
+        ["seed=2", "domain=cups"],
+        ["seed=3", "domain=books"],
+        ["seed=3", "domain=cups"],
+    ]
+
+
+@pytest.mark.parametrize("word, value", [("'false'", False), ("'no'", False), ("'True'", True)])
+def test_quoted_booleans_read_as_the_schema_reads_them(word, value):
+    # The sampler group has no schema: the node holds a string, the constructor's type reads it.
+    line = launch.parse_command_line([])
+    job = launch.compose_job(line, ["sampler=mixture", f"sampler.reuse_unchosen={word}"])
+    assert isinstance(job.cfg.sampler.reuse_unchosen, str)
+    assert typed_node(job.cfg.sampler, "sampler")["reuse_unchosen"] is value
+    assert build_sampler(job.cfg.sampler, load_domain("books")).reuse_unchosen is value
+
+
+def test_settings_without_a_schema_convert_as_a_schema_would():
+    node = {
+        "_target_": "tamp_ll.samplers.mixture.MixtureSampler",
+        "candidate_batch_size": "25",
+        "checkpoint": 123,
+        "reuse_unchosen": "yes",
+        "weighting": {"_target_": "tamp_ll.samplers.weighting.GeometricWeighting"},
+    }
+    assert typed_node(node, "sampler") == {
+        **node,
+        "candidate_batch_size": 25,
+        "checkpoint": "123",
+        "reuse_unchosen": True,
+    }
+    weighting = {"_target_": "tamp_ll.samplers.weighting.GeometricWeighting"}
+    with pytest.raises(ValueError, match="candidates_per_component must be an integer"):
+        typed_node({**node, "weighting": {**weighting, "candidates_per_component": 1.5}}, "s")
+
+
 def test_subprocess_reports_the_same_single_line():
     proc = subprocess.run(
         [sys.executable, "-m", "tamp_ll.run", "experiment=solve", "seed=abc"],
@@ -188,3 +279,15 @@ def test_subprocess_reports_the_same_single_line():
     )
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1 and "seed" in proc.stderr
+
+
+def test_household_modules_import_without_pybullets_banner():
+    # pybullet prints its build time on stderr when imported: only a fresh process shows it.
+    proc = subprocess.run(
+        [sys.executable, "-c", "import tamp_ll.domains.household.physics"],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0 and proc.stderr == "", proc.stderr

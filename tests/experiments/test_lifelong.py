@@ -226,3 +226,43 @@ def test_forgetting_is_aggregated_over_old_domains_and_seeds(tmp_path):
     ]
     table = analysis.forgetting_markdown({"mixture+finetune": rows}).splitlines()
     assert table[2] == "| mixture+finetune | 2 | 150 ± 50 | 175 ± 25 | +25% ± 25% | +125% |"
+
+
+COMPETENCE = ("sampler/weighting=competence",)
+
+
+def competence_state(run_dir: Path) -> dict:
+    return json.loads((run_dir / "workspace" / "state.json").read_text())["extra"]["competence"]
+
+
+@pytest.fixture(scope="module")
+def competence_reference(tmp_path_factory) -> Path:
+    run_dir = tmp_path_factory.mktemp("lifelong") / "competence"
+    run(run_dir, *COMPETENCE)
+    return run_dir
+
+
+def test_competence_metrics_and_evidence_do_not_depend_on_workers(competence_reference, tmp_path):
+    run(tmp_path / "workers", *COMPETENCE, "lifelong.workers=2")
+    reference = jsonl(competence_reference / "metrics.jsonl")
+    assert stable(jsonl(tmp_path / "workers" / "metrics.jsonl")) == stable(reference)
+    evidence = competence_state(competence_reference)
+    assert competence_state(tmp_path / "workers") == evidence
+    # Every counted call of the stream is in the evidence: passes + failures = samples drawn
+    # (a planar base sampler spends one sample per call).
+    merged = evidence["merged"]
+    assert sum(row[0] + row[1] for row in merged.values()) == sum(
+        r["num_samples_drawn"] for r in reference
+    )
+    assert any("|specialized|" in key for key in merged)  # the learned components competed
+
+
+def test_competence_state_survives_a_kill_mid_chunk(competence_reference, tmp_path):
+    run_dir = tmp_path / "killed"
+    # Problem 3 is the second of cycle 1's chunk: resumed, it must start from the chunk's start.
+    killed = run(run_dir, *COMPETENCE, env={"TAMP_LL_FAULT": "planned:3"}, check=False)
+    assert killed.returncode == -9, killed.stderr[-2000:]
+    run(run_dir, *COMPETENCE, "resume=true")
+    reference = stable(jsonl(competence_reference / "metrics.jsonl"))
+    assert stable(jsonl(run_dir / "metrics.jsonl")) == reference
+    assert competence_state(run_dir) == competence_state(competence_reference)

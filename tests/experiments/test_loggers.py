@@ -13,9 +13,11 @@ from tamp_ll.experiments.loggers import (
 )
 
 
-def test_numeric_flattens_and_drops_strings():
+def test_numeric_flattens_keeps_ints_and_drops_strings():
     record = {"index": 3, "solved": True, "domain": "books", "timings": {"total_s": 0.5}}
-    assert numeric(record) == {"index": 3.0, "solved": 1.0, "timings/total_s": 0.5}
+    values = numeric(record)
+    assert values == {"index": 3, "solved": 1, "timings/total_s": 0.5}
+    assert [type(values[k]) for k in ("index", "solved", "timings/total_s")] == [int, int, float]
 
 
 def test_csv_keeps_keys_that_appear_after_the_first_record(tmp_path):
@@ -25,8 +27,24 @@ def test_csv_keeps_keys_that_appear_after_the_first_record(tmp_path):
     logger.finish()
     with (tmp_path / "metrics.csv").open() as f:
         rows = list(csv.DictReader(f))
-    assert [r["index"] for r in rows] == ["0.0", "1.0"]
-    assert rows[0]["source_counts/mixture"] == "" and rows[1]["source_counts/mixture"] == "7.0"
+    assert [r["index"] for r in rows] == ["0", "1"]
+    assert rows[0]["source_counts/mixture"] == "" and rows[1]["source_counts/mixture"] == "7"
+
+
+def test_csv_rows_name_their_domain_and_write_integers_as_integers(tmp_path):
+    logger = RunLogger(csv_logger(tmp_path))
+    for index, domain in enumerate(["books", "boxes"]):
+        record = {"index": index, "domain": domain, "solved": index == 1, "num_samples": 40}
+        logger.log({**record, "timings": {"total_s": 0.25}}, step=index)
+    logger.finish()
+    with (tmp_path / "metrics.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert [r["domain"] for r in rows] == ["books", "boxes"]
+    assert [(r["index"], r["solved"], r["num_samples"]) for r in rows] == [
+        ("0", "0", "40"),
+        ("1", "1", "40"),
+    ]
+    assert rows[0]["timings/total_s"] == "0.25"
 
 
 def test_wandb_modes(monkeypatch, tmp_path):

@@ -99,7 +99,9 @@ def test_csv_logger_and_fast_downward_backend(tmp_path):
     )
     rows = (tmp_path / "metrics.csv").read_text().splitlines()
     header = rows[0].split(",")
-    assert {"step", "index", "num_samples", "solved"} <= set(header) and len(rows) == 3
+    assert {"step", "index", "domain", "num_samples", "solved"} <= set(header) and len(rows) == 3
+    first = dict(zip(header, rows[1].split(","), strict=True))
+    assert first["domain"] == "books" and first["index"] == "0" and first["num_samples"].isdigit()
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["planner"]["task_planner"] == "fast_downward"
 

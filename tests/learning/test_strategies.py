@@ -1,15 +1,21 @@
 """Update strategies on tiny data: warm starts, fresh fits, replay proportions, the buffer."""
 
+from dataclasses import dataclass
+from typing import ClassVar
+
 import numpy as np
 import pytest
 import torch
 
+from tamp_ll.learning.dataset import TransitionDataset
+from tamp_ll.learning.records import TransitionRecord
 from tamp_ll.learning.strategies import (
     FinetuneStrategy,
     ReplayDataModule,
     ReplayStrategy,
     RetrainStrategy,
     reservoir_indices,
+    reservoir_slots,
 )
 from tamp_ll.learning.updates import update_bank
 from tamp_ll.models.bank import SPECIALIZED, ModelBank
@@ -64,10 +70,15 @@ def test_retrain_starts_from_fresh_weights_on_all_data():
 
 
 def test_replay_runs_replay_epochs_from_the_previous_weights_on_both_sets():
-    bank, _, model_before, reports = fitted(ReplayStrategy())
+    bank, before, model_before, reports = fitted(ReplayStrategy())
     (report,) = reports[1]
-    assert bank.get("specialized", KEY) is model_before and not report.fresh
+    model = bank.get("specialized", KEY)
+    assert model is model_before and not report.fresh
     assert report.epochs == SMALL_MODEL["replay_epochs"] and report.old_records == 12
+    # Adam continued: its step count is the two fits' total; the weights moved.
+    steps = model.optimizer_state["state"][0]["step"].item()
+    assert report.steps > 0 and steps == reports[0][0].steps + report.steps
+    assert not torch.equal(model.state_dict()["noise_head.weight"], before["noise_head.weight"])
 
 
 def test_replay_batches_hold_old_and_new_rows_in_the_stated_proportions():
@@ -83,17 +94,92 @@ def test_replay_batches_hold_old_and_new_rows_in_the_stated_proportions():
 
 def test_a_bounded_buffer_never_exceeds_its_size_and_is_a_pure_function_of_the_count():
     for rows in (5, 100, 1000):
-        kept = reservoir_indices(rows, 50, seed=1, name="generic:Pick")
+        kept = reservoir_slots(rows, 50, seed=1, name="generic:Pick")
         assert len(kept) == min(rows, 50) and len(set(kept.tolist())) == len(kept)
         assert kept.min() >= 0 and kept.max() < rows
     np.testing.assert_array_equal(
-        reservoir_indices(1000, 50, 1, "k"), reservoir_indices(1000, 50, 1, "k")
+        reservoir_slots(1000, 50, 1, "k"), reservoir_slots(1000, 50, 1, "k")
     )
     # Later rows get in with probability capacity / n: about half of the second 1000.
-    kept = reservoir_indices(2000, 200, seed=3, name="k")
+    kept = reservoir_slots(2000, 200, seed=3, name="k")
     assert 70 <= int((kept >= 1000).sum()) <= 130
     strategy = ReplayStrategy(buffer_size=10)
     bank, _, _, reports = fitted(strategy)
     assert reports[1][0].old_records == 10
     with pytest.raises(ValueError, match="buffer_size"):
         ReplayStrategy(buffer_size=0)
+
+
+def pick_records(keys_by_problem):
+    """One positive Pick record per (problem, key) listed, x = (problem, position)."""
+    records = []
+    for problem, keys in keys_by_problem.items():
+        for position, key in enumerate(keys):
+            records.append(
+                TransitionRecord("toy", "Pick", key, np.array([problem, position], dtype=float),
+                                 np.zeros(1), np.zeros(1), True, True, problem=problem)
+            )  # fmt: skip
+    return records
+
+
+def test_a_row_evicted_from_the_buffer_never_returns_for_pooled_keys_too():
+    # Three cycles of 10 problems; each cycle brings a type that sorts before the earlier ones,
+    # so the pooled (generic) rows of the old types move further back at every cycle.
+    cycles = [("Pick[cup]",), ("Pick[book]", "Pick[cup]"), ("Pick[apple]", "Pick[cup]")]
+    strategy = ReplayStrategy(buffer_size=8)
+    old, buffers = TransitionDataset(), []
+    for cycle, keys in enumerate(cycles):
+        old.add(pick_records({p: keys * 2 for p in range(10 * cycle, 10 * cycle + 10)}))
+        for pooled in (True, False):
+            arrays = old.select_generic("Pick") if pooled else old.select("Pick[cup]")
+            ids = old.row_ids_generic("Pick") if pooled else old.row_ids("Pick[cup]")
+            kept = strategy.old_rows(ids, seed=2, name="generic:Pick")
+            rows = {tuple(r) for r in arrays["x"][kept].tolist()}  # x names the row
+            assert len(rows) == 8
+            buffers.append((pooled, {tuple(r) for r in arrays["x"].tolist()}, rows))
+    for pooled in (True, False):
+        history = [(seen, kept) for p, seen, kept in buffers if p == pooled]
+        for (seen, kept), (_, later) in zip(history, history[1:], strict=False):
+            assert later & seen <= kept  # of the rows seen before, only kept ones stay
+            assert later - seen  # and newer rows did come in
+    # The stream order, not the stored order, decides: the same rows in another key order
+    # give the same buffer.
+    ids = old.row_ids_generic("Pick")
+    shuffled = np.random.default_rng(0).permutation(len(ids))
+    np.testing.assert_array_equal(
+        np.sort(shuffled[reservoir_indices(ids[shuffled], 8, 2, "generic:Pick")]),
+        reservoir_indices(ids, 8, 2, "generic:Pick"),
+    )
+
+
+@dataclass(frozen=True)
+class RangedFinetune(FinetuneStrategy):
+    """Finetune that refits the input ranges at every update."""
+
+    refit_ranges: ClassVar[bool] = True
+
+
+def fill_records(problems, width):
+    """Positive Fill records whose first feature spans [0, width]."""
+    return [
+        TransitionRecord("toy", "Fill", KEY, np.array([width * k / (len(problems) - 1), 0.0]),
+                         np.array([0.7]), np.array([0.7]), True, True, problem=p)
+        for k, p in enumerate(problems)
+    ]  # fmt: skip
+
+
+def test_an_update_refits_the_ranges_exactly_when_the_strategy_says_so():
+    first, second = TransitionDataset(), TransitionDataset()
+    first.add(fill_records(range(4), 2.0))
+    second.add(fill_records(range(4, 8), 10.0))
+    spans = {}
+    for strategy in (FinetuneStrategy(), RangedFinetune()):
+        bank = ModelBank(SMALL_MODEL, aux_norm={"Fill": [0.4]}, seed=5)
+        update_bank(bank, first, None, [SPECIALIZED], CONTROLLERS, strategy, "success")
+        model = bank.get("specialized", KEY)
+        before = model.x_span.clone()
+        update_bank(bank, second, first, [SPECIALIZED], CONTROLLERS, strategy, "success", salt="c1")
+        assert bank.get("specialized", KEY) is model  # warm start either way
+        spans[strategy.refit_ranges] = (before[0].item(), model.x_span[0].item())
+    assert spans[False] == (2.0, 2.0)  # finetune keeps the first fit's ranges
+    assert spans[True] == (2.0, 10.0)  # refitted on the new data

@@ -5,7 +5,16 @@ import pytest
 import torch
 
 from tamp_ll.core.structs import Controller
-from tamp_ll.models.bank import CheckpointError, ControllerSchema, ModelBank
+from tamp_ll.models.bank import (
+    TABLE_SPECS,
+    CheckpointError,
+    ControllerSchema,
+    ModelBank,
+    ModelSpec,
+    spec_of_kind,
+)
+from tamp_ll.models.diffusion import DiffusionModel
+from tamp_ll.models.nsrt import NSRTModel
 from tamp_ll.samplers.learned import DiffusionSampler, NSRTSampler
 from tamp_ll.samplers.mixture import MixtureSampler
 from tests.helpers.toy_bank import SMALL_MODEL, toy_bank
@@ -59,6 +68,37 @@ def test_checkpoint_round_trip_gives_identical_samples(bank, tmp_path):
     saved = fitted.get("specialized", "Fill[slot]").optimizer_state["state"][0]["exp_avg"]
     restored = loaded.get("specialized", "Fill[slot]").optimizer_state["state"][0]["exp_avg"]
     torch.testing.assert_close(saved, restored, rtol=0, atol=0)
+
+
+@pytest.mark.parametrize("kind", list(TABLE_SPECS))
+def test_every_table_kind_survives_a_checkpoint_round_trip(kind, tmp_path):
+    spec = TABLE_SPECS[kind]
+    assert spec.kind == kind
+    torch.manual_seed(0)
+    if spec.family == "nsrt":
+        model = NSRTModel(2, 1, [0.0], [1.0], {"hidden_dim": 8})
+    else:
+        model = DiffusionModel(2, 1, 1, [0.0], [1.0], {"hidden_dim": 8})
+    saved = ModelBank(seed=1)
+    saved.put(kind, "Fill", model)
+    loaded = ModelBank.load(saved.save(tmp_path / "bank.pt")).get(kind, "Fill")
+    assert type(loaded) is type(model)
+    for name, tensor in model.state_dict().items():
+        torch.testing.assert_close(loaded.state_dict()[name], tensor, rtol=0, atol=0)
+    with pytest.raises(CheckpointError, match="unknown bank table kind 'bogus'"):
+        spec_of_kind("bogus")
+    with pytest.raises(ValueError, match="no aux head"):
+        ModelSpec("generic", "nsrt", "distance")
+
+
+def test_a_fitted_generic_nsrt_table_is_rebuilt_as_workers_rebuild_banks():
+    _, fitted = toy_bank(specs=(ModelSpec("generic", "nsrt"),))
+    rebuilt = ModelBank.from_state(fitted.state())  # what experiments/parallel.py does
+    original, copy = fitted.get("nsrt-generic", "Fill"), rebuilt.get("nsrt-generic", "Fill")
+    assert isinstance(copy, NSRTModel)
+    x = np.array([0.0, 0.0])
+    first = original.sample(x, np.random.default_rng(4))
+    np.testing.assert_array_equal(copy.sample(x, np.random.default_rng(4))[0], first[0])
 
 
 def test_corrupt_missing_foreign_and_mismatched_checkpoints_fail_clearly(bank, tmp_path):

@@ -137,3 +137,76 @@ def test_skeleton_cache_reuses_plans_for_equal_abstract_problems():
         planner.solve(task, ScriptedSampler({"s0": [PASS], "s1": [PASS]}), np.random.default_rng(0))
     assert backend.calls == 1
     assert planner.cache.hits == 2 and planner.cache.misses == 1
+
+
+class CostlySampler(ScriptedSampler):
+    """Every call spends `cost` samples; `honours_cap` stops them at the planner's `max_cost`."""
+
+    def __init__(self, scripts, cost, honours_cap):
+        super().__init__(scripts)
+        self.cost, self.honours_cap, self.caps = cost, honours_cap, []
+
+    def sample_with_cost(self, state, ground_op, rng, max_cost=None):
+        self.caps.append(max_cost)
+        params, source = self.sample(state, ground_op, rng)
+        capped = self.honours_cap and max_cost is not None
+        return params, source, min(self.cost, max_cost) if capped else self.cost
+
+
+def _solve_costly(cost, honours_cap, **config):
+    domain = ToyDomain(2)
+    planner = SeSamEPlanner(domain, PlannerConfig(**config), backend=InOrderPlanner(2))
+    sampler = CostlySampler({"s0": [PASS], "s1": [PASS]}, cost, honours_cap)
+    task = domain.sample_task(np.random.default_rng(0))
+    return planner.solve(task, sampler, np.random.default_rng(0)), sampler
+
+
+def test_no_record_is_charged_more_than_the_budget():
+    # B = 5, 3 samples per call: the second call would bring the total to 6 > B.
+    ignored, sampler = _solve_costly(3, False, max_samples_total=5, max_samples_per_step=5)
+    assert sampler.caps == [5, 2]
+    assert not ignored.solved and ignored.failure_reason == "budget"
+    assert ignored.num_samples == 5 and ignored.num_samples_drawn == 3
+    assert len(ignored.attempts) == 1 and ignored.source_counts == {"script_s0": 3}
+    # A sampler that stops its internal tries at the remaining budget solves within B.
+    capped, sampler = _solve_costly(3, True, max_samples_total=5, max_samples_per_step=5)
+    assert sampler.caps == [5, 2]
+    assert capped.solved and capped.num_samples == capped.num_samples_drawn == 5
+    assert [a.cost for a in capped.attempts] == [3, 2]
+    # Without a budget the sampler is never capped.
+    free, sampler = _solve_costly(3, True, max_samples_total=None)
+    assert sampler.caps == [None, None] and free.solved and free.num_samples == 6
+
+
+SPILL = 0.99
+
+
+class SpillingToyDomain(ToyDomain):
+    """Filling a slot above 0.95 also empties the slot before it."""
+
+    def step(self, state, ground_op, params):
+        after = super().step(state, ground_op, params)
+        index = self.slots.index(ground_op.objects[0])
+        if after is None or params[0] < 0.95 or index == 0:
+            return after
+        return after.with_updates({self.slots[index - 1]: np.array([0.0, 0.0])})
+
+
+def test_expected_atom_check_rejects_a_step_that_undoes_an_earlier_one():
+    # s1's first sample spills: Done(s1) holds but Done(s0), expected there, does not.
+    scripts = {"s0": [PASS], "s1": [SPILL, PASS], "s2": [PASS]}
+    domain = SpillingToyDomain(3)
+    counts = {}
+    for check in (False, True):
+        config = PlannerConfig(max_samples_per_step=2, check_expected_atoms=check)
+        planner = SeSamEPlanner(domain, config, backend=InOrderPlanner(3))
+        task = domain.sample_task(np.random.default_rng(0))
+        result = planner.solve(task, ScriptedSampler(scripts), np.random.default_rng(0))
+        assert result.solved
+        counts[check] = ([a.step for a in result.attempts], [a.valid for a in result.attempts])
+    # Add effects only: the spill passes, s2 then misses the goal M = 2 times, s1 resamples.
+    assert counts[False] == ([0, 1, 2, 2, 1, 2], [True, True, False, False, True, True])
+    # Expected atoms: the spill fails at once and s1 resamples.
+    assert counts[True] == ([0, 1, 1, 2], [True, False, True, True])
+    with pytest.raises(PlannerConfigError, match="check_expected_atoms"):
+        PlannerConfig(check_expected_atoms="false")

@@ -33,12 +33,11 @@ class FixedModel:
     def __init__(self, value: float, aux_offset: float) -> None:
         self.value, self.aux_offset, self.calls = value, aux_offset, 0
 
-    def sample(self, xs, generator):
+    def draw_candidates(self, x, num, generator):
+        """The DiffusionModel interface: `num` (params, predicted aux) at state x."""
         self.calls += 1
-        return np.full((len(xs), 1), self.value)
-
-    def predict_aux(self, x, params):
-        return np.asarray(params) + self.aux_offset  # the toy domain's aux signal is the param
+        params = np.full((num, 1), self.value)
+        return params, params + self.aux_offset  # the toy domain's aux signal is the param
 
 
 def fixed_bank(specialized=None, generic=None) -> ModelBank:
@@ -179,8 +178,8 @@ def test_base_sampler_setting():
         make_base_sampler(domain, "gaussian")
 
     class Crafted(ToyDomain):
-        def handcrafted_draw(self, state, ground_op, rng):
-            return np.array([0.75]), 3  # three internal tries
+        def handcrafted_draw(self, state, ground_op, rng, max_tries=None):
+            return np.array([0.75]), min(3, max_tries or 3)  # three internal tries
 
     crafted = Crafted(2)
     assert isinstance(make_base_sampler(crafted, "auto"), HandcraftedSampler)
@@ -227,12 +226,10 @@ class SpreadModel:
     def __init__(self) -> None:
         self.calls = 0
 
-    def sample(self, xs, generator):
-        return np.linspace(0.1, 0.9, len(xs))[:, None]
-
-    def predict_aux(self, x, params):
-        misses = np.linspace(0.5, 0.0, len(params))[:, None]
-        return np.asarray(params) + misses
+    def draw_candidates(self, x, num, generator):
+        """The DiffusionModel interface: `num` (params, predicted aux) at state x."""
+        params = np.linspace(0.1, 0.9, num)[:, None]
+        return params, params + np.linspace(0.5, 0.0, num)[:, None]
 
 
 def test_best_of_n_lets_the_lowest_error_candidate_stand_for_its_component():

@@ -9,3 +9,4 @@ object_gap: 0.5                # minimum clearance between initial objects
 container_wall_gap: 0.0        # bin at least this far from every wall
 num_obstacles: 0               # clutter: obstacles that are not in the goal
 obstacle_size: [0.5, 1.5]
+features: ${features}  # the `features` config group (conf/features/)

@@ -10,3 +10,4 @@ container_length: [5.0, 10.0]
 object_gap: 0.5        # minimum clearance between initial objects
 num_obstacles: 0       # clutter: obstacles that are not in the goal
 obstacle_size: [0.5, 1.5]
+features: ${features}  # the `features` config group (conf/features/)

@@ -15,3 +15,4 @@ handle_clearance: 0.25         # a 4x4 square this far in front of each handle s
 object_gap: 0.5                # minimum clearance between initial objects
 num_obstacles: 0               # clutter: obstacles that are not in the goal
 obstacle_size: [0.5, 1.5]
+features: ${features}  # the `features` config group (conf/features/)

@@ -20,4 +20,4 @@ defaults:
 domain:
   _target_: tamp_ll.domains.household.suite.HouseholdSuite
   active: mixed
-  settle_steps: 20   # the suite simulates every member's problems with its own client
+  settle_steps: 240  # the suite simulates every member's problems with its own client

@@ -11,3 +11,4 @@ defaults:
 
 _target_: tamp_ll.domains.planar.suite.PlanarSuite
 active: mixed
+features: ${features}  # the `features` config group (conf/features/)

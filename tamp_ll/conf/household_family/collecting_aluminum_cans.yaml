@@ -1,8 +1,9 @@
 # collecting_aluminum_cans: 3-4 cans from a table, the floor and under the table into a bin.
-# Calibrated (docs/household.md): hand-crafted sampler, B=1000, M=10, 48 problems, seed 0:
-# 85% solved, 246 samples per solved problem.
+# Calibrated (docs/household.md, issue 18's physics): hand-crafted sampler, B=1000, M=10,
+# 48 problems, seed 0: 81% solved, 492 samples per attempted problem
+# (375 per solved).
 _target_: tamp_ll.domains.household.collecting_aluminum_cans.CollectingAluminumCans
-settle_steps: 20
+settle_steps: 240
 room_width: [3.5, 4.5]
 room_length: [3.5, 4.5]
 num_clutter: [0, 1]

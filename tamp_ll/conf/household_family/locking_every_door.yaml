@@ -1,8 +1,9 @@
 # locking_every_door: navigate to each of 2-3 doors and lock it; boxes crowd the doors.
-# Calibrated (docs/household.md): hand-crafted sampler, B=1000, M=10, 48 problems, seed 0:
-# 52% solved, 194 samples per solved problem.
+# Calibrated (docs/household.md, issue 18's physics): hand-crafted sampler, B=1000, M=10,
+# 48 problems, seed 0: 52% solved, 580 samples per attempted problem
+# (194 per solved).
 _target_: tamp_ll.domains.household.locking_every_door.LockingEveryDoor
-settle_steps: 20
+settle_steps: 240
 room_width: [3.5, 5.0]
 room_length: [3.5, 5.0]
 num_clutter: [0, 1]

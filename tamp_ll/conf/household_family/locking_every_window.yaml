@@ -1,8 +1,9 @@
 # locking_every_window: close and lock each of 2-3 open windows; a dresser stands under some.
-# Calibrated (docs/household.md): hand-crafted sampler, B=1000, M=10, 48 problems, seed 0:
-# 65% solved, 332 samples per solved problem.
+# Calibrated (docs/household.md, issue 18's physics): hand-crafted sampler, B=1000, M=10,
+# 48 problems, seed 0: 65% solved, 569 samples per attempted problem
+# (332 per solved).
 _target_: tamp_ll.domains.household.locking_every_window.LockingEveryWindow
-settle_steps: 20
+settle_steps: 240
 room_width: [3.5, 5.0]
 room_length: [3.5, 5.0]
 num_clutter: [1, 2]

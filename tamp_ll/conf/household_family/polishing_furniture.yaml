@@ -1,14 +1,15 @@
 # polishing_furniture: clean 3 dusty pieces with the rag, then leave it by the sink.
 # Rule (docs/household.md): Clean wipes with the rag pressed flat under the hand (the hand
-# over the rag's face, its underside no higher than the rag's top: world.WIPE_GAP). Grasp
+# over the rag's face, its underside at most 1 cm above the rag's top: world.WIPE_GAP). Grasp
 # takes any hold within 5 cm, so a rag pinched by its edge or held from above fails every
 # Clean after it, and only backtracking past the NavigateTo in between re-grasps it. A
 # bigger rag leaves more holds over its face (easier). The coffee table is pybullet_data's
 # table/table.urdf at globalScaling coffee_table_scale.
-# Calibrated (docs/household.md): hand-crafted sampler, B=1000, M=10, 48 problems, seed 0:
-# 71% solved, 472 samples per solved problem.
+# Calibrated (docs/household.md, issue 18's physics): hand-crafted sampler, B=1000, M=10,
+# 48 problems, seed 0: 71% solved, 586 samples per attempted problem
+# (416 per solved).
 _target_: tamp_ll.domains.household.polishing_furniture.PolishingFurniture
-settle_steps: 20
+settle_steps: 240
 room_width: [3.5, 4.5]
 room_length: [3.5, 4.5]
 num_clutter: [2, 3]

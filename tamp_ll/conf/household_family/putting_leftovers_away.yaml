@@ -4,10 +4,11 @@
 # any spot inside, but a leftover left at the front of a level keeps the door from closing:
 # a dead end found only at the final Close, too many steps later to undo.
 # The mug is pybullet_data's objects/mug.urdf at globalScaling mug_scale.
-# Calibrated (docs/household.md): hand-crafted sampler, B=1000, M=10, 48 problems, seed 0:
-# 71% solved, 216 samples per solved problem.
+# Calibrated (docs/household.md, issue 18's physics): hand-crafted sampler, B=1000, M=10,
+# 48 problems, seed 0: 56% solved, 675 samples per attempted problem
+# (421 per solved).
 _target_: tamp_ll.domains.household.putting_leftovers_away.PuttingLeftoversAway
-settle_steps: 20
+settle_steps: 240
 room_width: [3.5, 4.5]
 room_length: [3.5, 4.5]
 num_clutter: [1, 2]

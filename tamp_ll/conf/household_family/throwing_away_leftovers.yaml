@@ -1,8 +1,9 @@
 # throwing_away_leftovers: open the trash can, throw in 2-3 leftovers (counter, under the table).
-# Calibrated (docs/household.md): hand-crafted sampler, B=1000, M=10, 48 problems, seed 0:
-# 75% solved, 350 samples per solved problem.
+# Calibrated (docs/household.md, issue 18's physics): hand-crafted sampler, B=1000, M=10,
+# 48 problems, seed 0: 54% solved, 685 samples per attempted problem
+# (418 per solved).
 _target_: tamp_ll.domains.household.throwing_away_leftovers.ThrowingAwayLeftovers
-settle_steps: 20
+settle_steps: 240
 room_width: [3.5, 4.5]
 room_length: [3.5, 4.5]
 num_clutter: [0, 1]

@@ -231,6 +231,35 @@ def panel_pose(
     return None
 
 
+def panel_swing(
+    kind: str, extents: np.ndarray, fraction: float
+) -> tuple[np.ndarray, np.ndarray, float, float] | None:
+    """The panel `fraction` of the way from closed (0) to open (1), as `panel_pose`: a door
+    turns about its hinge (the front +y edge), a lid about the back top edge, a sash slides
+    up. Its end poses are `panel_pose`'s (a lid's open pitch differs by pi, the same box)."""
+    closed = panel_pose(kind, extents, False)
+    if closed is None:
+        return None
+    size, offset, _, _ = closed
+    ex, ey, ez = (float(v) for v in extents)
+    if kind == CABINET:
+        angle = fraction * math.pi / 2
+        hinge = np.array([ex / 2, ey / 2, 0.0])
+        rel = offset - hinge
+        c, s = math.cos(angle), math.sin(angle)
+        turned = np.array([c * rel[0] - s * rel[1], s * rel[0] + c * rel[1], rel[2]])
+        return size, hinge + turned, angle, 0.0
+    if kind == LIDDED_BOX:
+        pitch = -fraction * math.pi / 2  # backwards, over the back edge
+        hinge = np.array([-ex / 2, 0.0, ez / 2])
+        rel = offset - hinge
+        c, s = math.cos(pitch), math.sin(pitch)
+        turned = np.array([c * rel[0] + s * rel[2], rel[1], -s * rel[0] + c * rel[2]])
+        return size, hinge + turned, 0.0, pitch
+    lift = WINDOW_OPEN_LIFT * ez * fraction
+    return size, offset + np.array([0.0, 0.0, lift]), 0.0, 0.0
+
+
 def panel_parts(kind: str, extents: np.ndarray, levels: int, door_bins: bool) -> list[Part]:
     """Collision boxes of a body's moving panel in the panel's frame: the panel, and for a
     cabinet with `door_bins` a shelf behind the door at each level."""

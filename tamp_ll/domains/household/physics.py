@@ -47,6 +47,15 @@ COLLISION_TOL = 1e-3  # teleported bodies may touch; deeper than this is a colli
 QUERY_MARGIN = 0.01  # broadphase box growth around a queried body
 PARKED = (0.0, 0.0, -20.0)  # where the hand waits while an object settles
 STATE_DECIMALS = 7  # settled poses are rounded, so float noise never reaches the state
+# At rest (docs/household.md, "Settling"): every watched body slower than these for
+# REST_STEPS consecutive steps; a body falling from rest reaches REST_SPEED in one step.
+REST_SPEED = 0.005  # m/s
+REST_SPIN = 0.05  # rad/s
+REST_STEPS = 5
+SWEEP_STEP = 0.02  # a swept body is checked at least this often along its path
+RAY_SKIP = 1e-4  # a segment check restarts this far past a body it ignores
+DRIFT_EVERY = 12  # free_drift measures displacements every 50 ms
+CLEAR_SPACING = 10.0  # movables parked this far apart while their contacts are cleared
 ROBOT_COLOR = (0.2, 0.6, 0.3, 1.0)
 HAND_COLOR = (0.95, 0.85, 0.1, 1.0)
 
@@ -79,9 +88,15 @@ def layout_key(state: State) -> tuple:
     return key
 
 
-def panel_world_pose(vec: np.ndarray, kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(extents, position, quaternion) of a body's moving panel in the world."""
-    pose = bodies.panel_pose(kind, vec[EXTENTS], bool(vec[OPEN_IDX] > 0.5))
+def panel_world_pose(
+    vec: np.ndarray, kind: str, fraction: float | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(extents, position, quaternion) of a body's moving panel in the world: as its flag
+    says, or `fraction` of the way from closed to open."""
+    if fraction is None:
+        pose = bodies.panel_pose(kind, vec[EXTENTS], bool(vec[OPEN_IDX] > 0.5))
+    else:
+        pose = bodies.panel_swing(kind, vec[EXTENTS], fraction)
     assert pose is not None
     size, offset, yaw_offset, pitch = pose
     yaw = _yaw_of(vec)
@@ -182,7 +197,17 @@ class PhysicsWorld:
             physicsClientId=self.client,
         )  # fmt: skip
         p.changeDynamics(body, -1, lateralFriction=FRICTION, physicsClientId=self.client)
+        if mass > 0:
+            self._never_sleep(body)
         return body
+
+    def _never_sleep(self, body: int) -> None:
+        # A body's time at rest accumulates over simulations (restoreState keeps it) and
+        # puts it to sleep in a later one: the result would depend on what ran before.
+        p.changeDynamics(
+            body, -1, activationState=p.ACTIVATION_STATE_DISABLE_SLEEPING,
+            physicsClientId=self.client,
+        )  # fmt: skip
 
     def _compound(
         self, parts: list[bodies.Part], color: tuple, drawn: list[bodies.Part] | None = None
@@ -231,6 +256,7 @@ class PhysicsWorld:
             p.changeDynamics(
                 body, -1, mass=MOVABLE_MASS, localInertiaDiagonal=inertia, physicsClientId=c
             )
+            self._never_sleep(body)
         p.changeDynamics(body, -1, lateralFriction=FRICTION, physicsClientId=c)
         return body
 
@@ -353,9 +379,127 @@ class PhysicsWorld:
                     return True
         return False
 
-    def settle(self, steps: int) -> None:
-        """Park the hand and let gravity act for `steps` steps."""
+    def penetration(self, body: int, other: int) -> float:
+        """How deep two bodies interpenetrate (0 when apart or touching)."""
+        points = p.getClosestPoints(body, other, 0.0, physicsClientId=self.client)
+        return max([0.0] + [-float(point[8]) for point in points])
+
+    def sweep_collides(
+        self,
+        moves: list[tuple[int, np.ndarray, np.ndarray]],
+        path: np.ndarray,
+        ignore: set[int],
+    ) -> bool:
+        """Bodies (body, start position, quaternion) translated together along `path` (3) in
+        steps of at most SWEEP_STEP collide with a body outside `ignore` and the moved ones.
+
+        The start poses themselves are not checked (the caller checks them, or they touch
+        the support they leave). Only bodies overlapping the box around the whole sweep are
+        queried, once found.
+        """
+        c = self.client
+        moved = {body for body, _, _ in moves}
+        candidates: dict[int, set[int]] = {}
+        for body, start, quat in moves:
+            self.set_pose(body, start + path, quat)
+            low_end, high_end = p.getAABB(body, physicsClientId=c)
+            self.set_pose(body, start, quat)
+            low_start, high_start = p.getAABB(body, physicsClientId=c)
+            low = np.minimum(low_start, low_end) - QUERY_MARGIN
+            high = np.maximum(high_start, high_end) + QUERY_MARGIN
+            hits = p.getOverlappingObjects(low.tolist(), high.tolist(), physicsClientId=c)
+            candidates[body] = {o for o, _ in hits or ()} - moved - ignore
+        if not any(candidates.values()):
+            return False
+        length = float(np.linalg.norm(path))
+        steps = max(1, math.ceil(length / SWEEP_STEP))
+        for k in range(1, steps + 1):
+            for body, start, quat in moves:
+                self.set_pose(body, start + path * (k / steps), quat)
+            for body, others in candidates.items():
+                for other in others:
+                    for point in p.getClosestPoints(body, other, 0.0, physicsClientId=c):
+                        if point[8] < -COLLISION_TOL:
+                            return True
+        return False
+
+    def segment_blocked(self, start: np.ndarray, end: np.ndarray, ignore: set[int]) -> bool:
+        """The segment from `start` to `end` passes through a body outside `ignore`."""
+        c = self.client
+        origin = np.asarray(start, dtype=float)
+        end = np.asarray(end, dtype=float)
+        for _ in range(8):  # each ignored body crossed costs one more ray
+            hit = p.rayTest(origin.tolist(), end.tolist(), physicsClientId=c)[0]
+            if hit[0] < 0:
+                return False
+            if hit[0] not in ignore:
+                return True
+            direction = end - origin
+            length = float(np.linalg.norm(direction))
+            advance = float(hit[2]) * length + RAY_SKIP
+            if advance >= length:
+                return False
+            origin = origin + direction / length * advance
+        return True
+
+    def clear_contacts(self, movables: list[int]) -> None:
+        """Forget the contacts cached from earlier simulations: restoreState resets poses
+        and velocities, not the broadphase's pairs and their contact manifolds, whose warm
+        start changes the next simulation. Every movable is moved away, alone, for one
+        collision pass (which drops its pairs), and put back."""
+        c = self.client
+        poses = [p.getBasePositionAndOrientation(b, physicsClientId=c) for b in movables]
+        for k, body in enumerate(movables):
+            far = [PARKED[0] + CLEAR_SPACING * (k + 1), PARKED[1], PARKED[2]]
+            p.resetBasePositionAndOrientation(body, far, [0, 0, 0, 1], physicsClientId=c)
+        p.performCollisionDetection(physicsClientId=c)
+        for body, (position, orientation) in zip(movables, poses, strict=True):
+            p.resetBasePositionAndOrientation(body, position, orientation, physicsClientId=c)
+
+    def settle(self, max_steps: int, watched: list[int]) -> bool:
+        """Park the hand and simulate until the watched bodies stay at rest.
+
+        At rest: every watched body's linear speed below REST_SPEED and angular speed below
+        REST_SPIN for REST_STEPS consecutive steps. False when not at rest by `max_steps`.
+        `watched` must hold every movable (their cached contacts are cleared first).
+        """
+        c = self.client
         self.set_pose(self.hand_body, np.array(PARKED), np.array([0.0, 0.0, 0.0, 1.0]))
-        for _ in range(steps):
-            p.stepSimulation(physicsClientId=self.client)
+        self.clear_contacts(watched)
+        calm = 0
+        at_rest = False
+        for _ in range(max_steps):
+            p.stepSimulation(physicsClientId=c)
+            moving = False
+            for body in watched:
+                linear, angular = p.getBaseVelocity(body, physicsClientId=c)
+                if _norm(linear) >= REST_SPEED or _norm(angular) >= REST_SPIN:
+                    moving = True
+                    break
+            calm = 0 if moving else calm + 1
+            if calm >= REST_STEPS:
+                at_rest = True
+                break
         self.invalidate()
+        return at_rest
+
+    def free_drift(self, watched: list[int], steps: int, movables: list[int]) -> float:
+        """Largest displacement of a watched body's box centre while the world simulates
+        `steps` steps with the hand parked (checked every DRIFT_EVERY steps and at the end);
+        `movables`: every movable (their cached contacts are cleared first)."""
+        self.set_pose(self.hand_body, np.array(PARKED), np.array([0.0, 0.0, 0.0, 1.0]))
+        self.clear_contacts(movables)
+        start = {body: self.pose(body)[0] for body in watched}
+        drift = 0.0
+        for k in range(1, steps + 1):
+            p.stepSimulation(physicsClientId=self.client)
+            if k % DRIFT_EVERY == 0 or k == steps:
+                for body in watched:
+                    moved = float(np.linalg.norm(self.pose(body)[0] - start[body]))
+                    drift = max(drift, moved)
+        self.invalidate()
+        return drift
+
+
+def _norm(vector: tuple[float, float, float]) -> float:
+    return math.sqrt(vector[0] * vector[0] + vector[1] * vector[1] + vector[2] * vector[2])

@@ -290,10 +290,6 @@ class Scene:
             return True
         return False
 
-    def floor_face(self) -> geo.Face:
-        """The whole floor as a support face (floor frame)."""
-        return geo.Face(bodies.FLOOR_THICKNESS / 2, (0.0, 0.0), (self.width / 2, self.length / 2))
-
     # ----- robot and task -----------------------------------------------------------------
     def add_robot(self, tries: int = 400) -> bool:
         """A base pose clear of everything from which nothing is reachable."""

@@ -8,23 +8,13 @@ import numpy as np
 
 from tamp_ll.core.structs import Task
 from tamp_ll.domains.household.world import HouseholdDomain
+from tamp_ll.domains.registry import HOUSEHOLD_FAMILIES
 
 MIXED = "mixed"  # `active` value: a uniformly random member per problem
 
 
 # The ten BEHAVIOR-style families, in the paper's order (conf/household_family/<name>.yaml).
-FAMILIES = (
-    "boxing_books_up_for_storage",
-    "collecting_aluminum_cans",
-    "locking_every_door",
-    "locking_every_window",
-    "organizing_file_cabinet",
-    "polishing_furniture",
-    "putting_leftovers_away",
-    "re_shelving_library_books",
-    "throwing_away_leftovers",
-    "unpacking_suitcase",
-)
+FAMILIES = HOUSEHOLD_FAMILIES
 
 
 class HouseholdSuite(HouseholdDomain):

@@ -59,8 +59,10 @@ from tamp_ll.domains.household.catalog import (
 )
 from tamp_ll.domains.household.physics import (
     HAND_RADIUS,
+    PARKED,
     ROBOT_HEIGHT,
     ROBOT_RADIUS,
+    TIME_STEP,
     PhysicsWorld,
     panel_world_pose,
 )
@@ -72,7 +74,19 @@ ARM_REACH = 1.1
 # ARM_REACH, so that some hand positions on or in o are within reach.
 REACHABLE_DISTANCE = 0.85
 GRASP_DISTANCE = 0.05  # assisted grasp: hand centre this close to the object's box
-LIFT_HEIGHT = 0.03  # a grasped object must rise this much without collision
+# The hand may touch the object it grasps, not start inside it: their closest-point
+# distance may be negative by at most this (pybullet's contact margin).
+HAND_INSIDE_TOL = 0.001
+# Reach (docs/household.md, "Reach"): the arm proxy is the segment from the shoulder to a
+# wrist point outside the target, then the hand's straight approach from there. The approach
+# goes up, over the target's top, or else horizontally out through a side of the target's
+# footprint that faces the shoulder; at least APPROACH_MIN long, at most APPROACH_MAX,
+# APPROACH_CLEARANCE clear of the target's box.
+APPROACH_MIN = 0.05
+APPROACH_MAX = 0.8
+APPROACH_CLEARANCE = 0.02
+# Open / Close check the panel at this many poses along its swing (a fridge door: 7.5 deg).
+PANEL_SWING_STEPS = 12
 CARRY_GAP = 0.05  # a carried object rides this far above the robot's top
 HAND_HOME_HEIGHT = ROBOT_HEIGHT + HAND_RADIUS + 0.01  # empty hand, above the base centre
 DROP_HEIGHT = 0.005  # hand-crafted placements release the object this far above the face
@@ -83,10 +97,11 @@ NAV_TRIES = 50  # hand-crafted NavigateTo: base-collision rejections before givi
 GRASP_OFFSET_HIGH = (0.2, 0.2, 0.2)  # hand-crafted Grasp: U[-.2,.2]^2 x U[0,.2]
 PLACE_OFFSET_BOUND = (2.0, 2.0, 1.0)  # Place* boxes: release offset from the target centre
 # Clean wipes with the rag pressed flat under the hand: the hand over the rag's face, its
-# underside at most this far above the rag's top (0: touching or pressing it). Grasp takes
+# underside at most this far above the rag's top (the hand may not press into it: it would
+# start inside the object it grasps, HAND_INSIDE_TOL). Grasp takes
 # any hold within GRASP_DISTANCE, so a rag pinched by its edge or held from above passes
 # the grasp and fails every Clean after it (docs/household.md, polishing_furniture).
-WIPE_GAP = 0.0
+WIPE_GAP = 0.01
 
 NAVIGATE = Controller("NavigateTo", ("dx", "dy"), (-2.0, -2.0), (2.0, 2.0))
 GRASP = Controller(
@@ -301,6 +316,7 @@ class HouseholdDomain(Domain):
     sampler_namespace = "household"
 
     def __init__(self, settle_steps: int) -> None:
+        # The settle's cap: a released object not at rest after this many steps fails.
         if int(settle_steps) < 1:
             raise ValueError(f"settle_steps must be >= 1, got {settle_steps}")
         self.settle_steps = int(settle_steps)
@@ -331,7 +347,7 @@ class HouseholdDomain(Domain):
     def __del__(self) -> None:
         try:
             self.close()
-        except Exception:  # noqa: BLE001 - interpreter shutdown may have freed pybullet
+        except Exception:  # interpreter shutdown may have freed pybullet
             pass
 
     # ----- symbolic model ---------------------------------------------------------------
@@ -478,7 +494,7 @@ class HouseholdDomain(Domain):
         if name == NAVIGATE.name:
             result = self._navigate(state, objs[0], params)
         elif name == GRASP.name:
-            result = self._grasp(state, objs[0], params)
+            result = self._grasp(state, objs[0], objs[1], params)
         elif name in PLACE_CONTROLLERS:
             result = self._place(state, name, objs, params)
         elif name in ABSTRACT_CONTROLLERS:
@@ -563,7 +579,66 @@ class HouseholdDomain(Domain):
         vec = state[obj]
         return geo.from_frame(np.asarray(params[:3], float), vec[POS], yaw_of(vec))
 
-    def _grasp(self, state: State, obj: Object, params: np.ndarray) -> State | None:
+    def approach_paths(
+        self, state: State, target: Object, hand: np.ndarray, box: geo.Box
+    ) -> list[np.ndarray]:
+        """Candidate approach paths (hand + path = the wrist point outside `target`) of a
+        hand at `hand` holding a body with box `box`: straight up over the target's top,
+        then out through each side of the target's footprint that faces the shoulder (a
+        cabinet's front, a bed's long side), nearest the shoulder's direction first."""
+        tbox = upright_box(state[target])
+        bottom = float(geo.corners(box)[:, 2].min())
+        top = float(tbox.center[2] + tbox.half[2])
+        paths = [np.array([0.0, 0.0, max(APPROACH_MIN, top + APPROACH_CLEARANCE - bottom)])]
+        rotation = geo.rot2(tbox.yaw)
+        towards = rotation.T @ (shoulder(state[ROBOT])[:2] - np.asarray(hand)[:2])
+        local = geo.to_frame(np.asarray(box.center), tbox.center, tbox.yaw)[:2]
+        bound = tbox.half[:2] + float(np.hypot(*box.half[:2])) + APPROACH_CLEARANCE
+        sides = []
+        for axis in range(2):
+            sign = 1.0 if towards[axis] > 0 else -1.0
+            if abs(float(towards[axis])) < 1e-9:
+                continue
+            length = max(APPROACH_MIN, sign * float(bound[axis]) - float(local[axis]) * sign)
+            if length <= APPROACH_MAX:
+                normal = np.zeros(2)
+                normal[axis] = sign
+                sides.append((-abs(float(towards[axis])), rotation @ normal * length))
+        for _, path in sorted(sides, key=lambda side: side[0]):
+            paths.append(np.array([path[0], path[1], 0.0]))
+        return paths
+
+    def _approach_clear(
+        self, state: State, target: Object, obj: Object, hand: np.ndarray, box: geo.Box
+    ) -> bool:
+        """Some approach path is free: the hand and `obj` (at `box`) swept along it, and the
+        arm segment from the shoulder to its wrist point."""
+        world = self.physics
+        body = world.body_of[obj]
+        robot = state[ROBOT]
+        arm_start = shoulder(robot)
+        identity = np.array([0.0, 0.0, 0.0, 1.0])
+        quat = np.asarray(box.quat if box.quat is not None else geo.yaw_quat(box.yaw))
+        ignored = {world.robot_body, world.hand_body, body}
+        for path in self.approach_paths(state, target, hand, box):
+            wrist = np.asarray(hand) + path
+            if not in_reach(robot, wrist):
+                continue
+            moves = [(body, np.asarray(box.center), quat), (world.hand_body, hand, identity)]
+            world.move(obj, box.center, quat)
+            if world.sweep_collides(moves, path, set()):
+                continue
+            # The arm segment ends where the hand starts its approach: the hand and what it
+            # holds are not in its way.
+            world.set_pose(body, np.array(PARKED), quat)
+            world.set_pose(world.hand_body, np.array(PARKED), identity)
+            if not world.segment_blocked(arm_start, wrist, ignored):
+                return True
+        return False
+
+    def _grasp(
+        self, state: State, obj: Object, support: Object, params: np.ndarray
+    ) -> State | None:
         robot, vec = state[ROBOT], state[obj]
         if robot[HAND_EMPTY] < 0.5 or vec[HELD_IDX] > 0.5:
             return self._fail("grasp: hand not empty")
@@ -579,11 +654,11 @@ class HouseholdDomain(Domain):
         world.set_pose(world.hand_body, hand, identity)
         if world.collides(world.hand_body, {body}):
             return self._fail("grasp: hand collides")
-        lift = np.array([0.0, 0.0, LIFT_HEIGHT])
-        world.move(obj, vec[POS] + lift, vec[QUAT])
-        world.set_pose(world.hand_body, hand + lift, identity)
-        if world.collides(body, {world.hand_body}) or world.collides(world.hand_body, {body}):
-            return self._fail("grasp: lift collides")
+        if world.penetration(world.hand_body, body) > HAND_INSIDE_TOL:
+            return self._fail("grasp: hand inside the object")
+        # Extraction: the object and the hand leave along a free approach path.
+        if not self._approach_clear(state, support, obj, hand, box_of(vec)):
+            return self._fail("grasp: no free approach or extraction")
         # Carried upright at the grasp's yaw, over the base.
         gripped = vec.copy()
         gripped[QUAT] = geo.yaw_quat(yaw_of(vec))
@@ -631,11 +706,17 @@ class HouseholdDomain(Domain):
             return self._fail("place: released object collides")
         if world.collides(world.hand_body, {body}):
             return self._fail("place: hand collides at release")
-        # Physics from a clean snapshot: restore, reset every pose, release, settle.
+        approach_target = objs[2] if name == PLACE_NEXT_TO.name else target
+        released = geo.Box(center, yaw, state[obj][EXTENTS].copy())
+        if not self._approach_clear(state, approach_target, obj, hand, released):
+            return self._fail("place: no free approach")
+        # Physics from a clean snapshot: restore, reset every pose, release, settle to rest.
         world.invalidate()
         world.sync(state)
         world.move(obj, center, quat)
-        world.settle(self.settle_steps)
+        movables = [world.body_of[o] for o in state.objects_of_type(MOVABLE)]
+        if not world.settle(self.settle_steps, movables):
+            return self._fail("place: not at rest")
         updates: dict[Object, np.ndarray] = {}
         for other in state.objects_of_type(MOVABLE):
             if other == obj:
@@ -706,6 +787,17 @@ class HouseholdDomain(Domain):
             return self._fail("open/close: panel collides")
         return result
 
+    def free_drift(self, state: State, seconds: float) -> float:
+        """Largest displacement (m) of any object not held over `seconds` of free simulation
+        from `state` (the hand parked): a state at rest drifts a fraction of a millimetre."""
+        world = self.physics
+        world.invalidate()
+        world.sync(state)
+        movables = state.objects_of_type(MOVABLE)
+        watched = [world.body_of[o] for o in movables if state[o][HELD_IDX] < 0.5]
+        steps = max(1, round(seconds / TIME_STEP))
+        return world.free_drift(watched, steps, [world.body_of[o] for o in movables])
+
     @staticmethod
     def pressed_flat(state: State, tool: Object) -> bool:
         """The hand is over the held tool's face, touching its top (a wiping hold)."""
@@ -716,12 +808,23 @@ class HouseholdDomain(Domain):
         return over and float(local[2]) - float(half[2]) - HAND_RADIUS <= WIPE_GAP
 
     def _panel_collides(self, state: State, target: Object, changed: np.ndarray) -> bool:
+        """The panel hits the robot, its hand or any other body on its way to `changed`'s
+        pose (intermediate poses along the swing, then the end pose)."""
         world = self.physics
         world.sync(state)
         panel = world.panel_of[target]
-        _, position, quat = panel_world_pose(changed, spec_of(target).kind)
-        world.set_pose(panel, position, quat)
-        hit = world.collides(panel, {world.body_of[target], world.hand_body})
+        kind = spec_of(target).kind
+        ignored = {world.body_of[target]}
+        poses = [
+            panel_world_pose(changed, kind, k / PANEL_SWING_STEPS)
+            for k in range(1, PANEL_SWING_STEPS)
+        ]
+        hit = False
+        for _, position, quat in [*poses, panel_world_pose(changed, kind)]:
+            world.set_pose(panel, position, quat)
+            if world.collides(panel, ignored):
+                hit = True
+                break
         world.invalidate()
         return hit
 
@@ -780,13 +883,18 @@ class HouseholdDomain(Domain):
 
     # ----- hand-crafted sampler ---------------------------------------------------------
     def handcrafted_draw(
-        self, state: State, ground_op: GroundOperator, rng: np.random.Generator
+        self,
+        state: State,
+        ground_op: GroundOperator,
+        rng: np.random.Generator,
+        max_tries: int | None = None,
     ) -> tuple[np.ndarray, int]:
-        """The prior work's distributions (issue 10); returns (params, tries)."""
+        """The prior work's distributions (issue 10); returns (params, tries <= max_tries)."""
         name = ground_op.controller.name
         objs = ground_op.objects
         if name == NAVIGATE.name:
-            return self._draw_navigate(state, objs[0], rng)
+            limit = NAV_TRIES if max_tries is None else max(1, min(NAV_TRIES, max_tries))
+            return self._draw_navigate(state, objs[0], rng, limit)
         if name == GRASP.name:
             low, high = GRASP.low_array, GRASP.high_array
             return rng.uniform(low, high), 1
@@ -795,18 +903,18 @@ class HouseholdDomain(Domain):
         return np.empty(0), 1
 
     def _draw_navigate(
-        self, state: State, obj: Object, rng: np.random.Generator
+        self, state: State, obj: Object, rng: np.random.Generator, limit: int
     ) -> tuple[np.ndarray, int]:
         center = state[obj][POS]
         params = np.zeros(2)
-        for tries in range(1, NAV_TRIES + 1):
+        for tries in range(1, limit + 1):
             distance = rng.uniform(*NAV_DISTANCE)
             angle = rng.uniform(-math.pi, math.pi)
             params = np.array([distance * math.cos(angle), distance * math.sin(angle)])
             x, y = float(center[0] + params[0]), float(center[1] + params[1])
             if not self.base_collides(state, x, y, math.atan2(-params[1], -params[0])):
                 return params, tries
-        return params, NAV_TRIES
+        return params, limit
 
     def place_faces(self, state: State, name: str, objs: tuple[Object, ...]) -> list[geo.Face]:
         """The faces a hand-crafted Place* draws from, in the target's frame."""

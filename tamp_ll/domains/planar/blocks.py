@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import Type
+from tamp_ll.domains.planar.features import FeatureSpec
 from tamp_ll.domains.planar.world import CONTAINER, MOVABLE, RECT_FEATURES, ContainerDomain
 
 BLOCK = Type("block", RECT_FEATURES, MOVABLE)
@@ -27,6 +29,7 @@ class BlocksDomain(ContainerDomain):
         container_wall_gap: float,
         num_obstacles: int,
         obstacle_size: Sequence[float],
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
         """Blocks and bin are squares: `object_size` and `container_size` are their sides."""
         super().__init__(
@@ -39,4 +42,5 @@ class BlocksDomain(ContainerDomain):
             container_wall_gap,
             num_obstacles,
             obstacle_size,
+            features,
         )

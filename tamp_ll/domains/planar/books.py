@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import Type
+from tamp_ll.domains.planar.features import FeatureSpec
 from tamp_ll.domains.planar.world import CONTAINER, MOVABLE, RECT_FEATURES, ContainerDomain
 
 BOOK = Type("book", RECT_FEATURES, MOVABLE)
@@ -28,6 +30,7 @@ class BooksDomain(ContainerDomain):
         object_gap: float,
         num_obstacles: int,
         obstacle_size: Sequence[float],
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
         super().__init__(
             num_objects,
@@ -39,4 +42,5 @@ class BooksDomain(ContainerDomain):
             container_wall_gap=0.0,
             num_obstacles=num_obstacles,
             obstacle_size=obstacle_size,
+            features=features,
         )

@@ -6,8 +6,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import Object, State, Type
 from tamp_ll.domains.planar import geometry as geo
+from tamp_ll.domains.planar.features import FeatureSpec
 from tamp_ll.domains.planar.world import (
     CONTAINER,
     MOVABLE,
@@ -50,6 +52,7 @@ class BoxesDomain(ContainerDomain):
         container_wall_gap: float,
         num_obstacles: int,
         obstacle_size: Sequence[float],
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
         super().__init__(
             num_objects,
@@ -61,6 +64,7 @@ class BoxesDomain(ContainerDomain):
             container_wall_gap,
             num_obstacles,
             obstacle_size,
+            features,
         )
         self.pocket_length = as_size(pocket_length, "pocket_length")
 
@@ -68,6 +72,14 @@ class BoxesDomain(ContainerDomain):
         """(centre in the tray's frame, width, length) of each pocket."""
         _, _, w, l, _ = rect_pose(tray_vec)
         return [(c, w, self.pocket_length) for c in pocket_centers(l, self.pocket_length)]
+
+    def place_regions(
+        self, state: State, container: Object
+    ) -> list[tuple[np.ndarray, float, float]]:
+        """A tray's two pockets; other containers' interiors."""
+        if not container.type.is_subtype_of(TRAY):
+            return super().place_regions(state, container)
+        return self.pockets(state[container])
 
     def contains(self, state: State, obj: Object, container: Object) -> bool:
         """In(box, tray): the box's centre lies in one of the tray's end pockets."""
@@ -91,7 +103,7 @@ class BoxesDomain(ContainerDomain):
         ]
         return min(candidates, key=lambda p: float(np.linalg.norm(target_local - p)))
 
-    def draw_extras(self, ax, state: State) -> None:  # noqa: ANN001 - matplotlib axes
+    def draw_extras(self, ax, state: State) -> None:  # matplotlib axes
         """The two pockets of each tray, shaded."""
         from matplotlib.patches import Polygon
 

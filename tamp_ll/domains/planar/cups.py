@@ -7,8 +7,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import Object, State, Type
 from tamp_ll.domains.planar import geometry as geo
+from tamp_ll.domains.planar.features import FeatureSpec
 from tamp_ll.domains.planar.world import (
     CONTAINER,
     MOVABLE,
@@ -67,6 +69,7 @@ class CupsDomain(ContainerDomain):
         object_gap: float,
         num_obstacles: int,
         obstacle_size: Sequence[float],
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
         """Cups are squares of side `object_size`."""
         super().__init__(
@@ -79,6 +82,7 @@ class CupsDomain(ContainerDomain):
             container_wall_gap=0.0,  # the cupboard stands flush with a wall (place_container)
             num_obstacles=num_obstacles,
             obstacle_size=obstacle_size,
+            features=features,
         )
         self.handle_band = as_size(handle_band, "handle_band")
         self.max_hold_angle = as_size(max_hold_angle, "max_hold_angle")
@@ -120,7 +124,7 @@ class CupsDomain(ContainerDomain):
         """The cupboard is flush with a random wall."""
         return self.against_wall(rng, *self.sample_container_size(rng))
 
-    def draw_extras(self, ax, state: State) -> None:  # noqa: ANN001 - matplotlib axes
+    def draw_extras(self, ax, state: State) -> None:  # matplotlib axes
         """A thick line on each cup's handle edge."""
         from tamp_ll.domains.planar.render import Z_MOVABLE_MARKS
 

@@ -249,7 +249,7 @@ class PushDomain(PlanarDomain):
         state = State({ROBOT: robot, block: block_vec, goal: goal_vec})
         return Task(state, frozenset({GroundAtom(AT_GOAL, (block, goal))}), self.name)
 
-    def draw_extras(self, ax, state: State) -> None:  # noqa: ANN001 - matplotlib axes
+    def draw_extras(self, ax, state: State) -> None:  # matplotlib axes
         """Each goal region (dashed) with an upward arrow into it."""
         from matplotlib.patches import Polygon
 

@@ -9,14 +9,14 @@ from typing import TYPE_CHECKING
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.patches import Circle, Polygon  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.patches import Circle, Polygon
 
-from tamp_ll.core.interfaces import PlanStep  # noqa: E402
-from tamp_ll.core.structs import State  # noqa: E402
-from tamp_ll.domains.planar import geometry as geo  # noqa: E402
-from tamp_ll.domains.planar.types import (  # noqa: E402
+from tamp_ll.core.interfaces import PlanStep
+from tamp_ll.core.structs import State
+from tamp_ll.domains.planar import geometry as geo
+from tamp_ll.domains.planar.types import (
     CONTAINER,
     MOVABLE,
     OBSTACLE,
@@ -49,7 +49,7 @@ Z_MOVABLE_MARKS = 2.5  # handles
 Z_ROBOT = 3.0
 
 
-def draw_robot(ax, robot: np.ndarray, alpha: float = 1.0, label: str | None = None) -> None:  # noqa: ANN001
+def draw_robot(ax, robot: np.ndarray, alpha: float = 1.0, label: str | None = None) -> None:
     """Disc, heading and gripper at its current extension."""
     x, y, yaw, _, ext = (float(v) for v in robot[:5])
     style = {"alpha": alpha, "zorder": Z_ROBOT}
@@ -71,7 +71,7 @@ def draw_robot(ax, robot: np.ndarray, alpha: float = 1.0, label: str | None = No
         )
 
 
-def draw_state(domain: PlanarDomain, ax, state: State, robot: bool = True) -> None:  # noqa: ANN001
+def draw_state(domain: PlanarDomain, ax, state: State, robot: bool = True) -> None:
     """Room, containers, obstacles, movables and (optionally) the robot."""
 
     ax.add_patch(
@@ -100,7 +100,7 @@ def draw_state(domain: PlanarDomain, ax, state: State, robot: bool = True) -> No
         draw_robot(ax, state[ROBOT])
 
 
-def _setup(title: str, dpi: int):  # noqa: ANN202
+def _setup(title: str, dpi: int):
     fig, ax = plt.subplots(figsize=(5, 5), dpi=dpi)
     ax.set_xlim(-0.5, geo.ROOM_SIZE + 0.5)
     ax.set_ylim(-0.5, geo.ROOM_SIZE + 0.5)

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import Type
+from tamp_ll.domains.planar.features import FeatureSpec
 from tamp_ll.domains.planar.world import CONTAINER, MOVABLE, RECT_FEATURES, ContainerDomain
 
 STICK = Type("stick", RECT_FEATURES, MOVABLE)
@@ -29,6 +31,7 @@ class SticksDomain(ContainerDomain):
         container_wall_gap: float,
         num_obstacles: int,
         obstacle_size: Sequence[float],
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
         super().__init__(
             num_objects,
@@ -40,4 +43,5 @@ class SticksDomain(ContainerDomain):
             container_wall_gap,
             num_obstacles,
             obstacle_size,
+            features,
         )

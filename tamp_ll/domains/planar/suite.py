@@ -6,7 +6,9 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import Object, State, Task, Type
+from tamp_ll.domains.planar.features import FeatureSpec
 from tamp_ll.domains.planar.world import PlanarDomain
 
 MIXED = "mixed"  # `active` value: a uniformly random member per problem
@@ -17,12 +19,24 @@ class PlanarSuite(PlanarDomain):
 
     name = "suite_2d"
 
-    def __init__(self, members: Mapping[str, PlanarDomain], active: str) -> None:
-        """`members` come from their calibrated configs (conf/domain/suite_2d.yaml)."""
-        super().__init__()
+    def __init__(
+        self,
+        members: Mapping[str, PlanarDomain],
+        active: str,
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
+    ) -> None:
+        """`members` come from their calibrated configs (conf/domain/suite_2d.yaml); they
+        must use the suite's feature set."""
+        super().__init__(features=features)
         members = dict(members)
         if not members:
             raise ValueError("suite_2d needs at least one member domain")
+        mixed = sorted(n for n, m in members.items() if m.feature_group != self.feature_group)
+        if mixed:
+            raise ValueError(
+                f"suite members {', '.join(mixed)} use other features than "
+                f"features={self.feature_group}"
+            )
         self.members: dict[str, PlanarDomain] = {}
         self._owner: dict[str, PlanarDomain] = {}
         for name, member in members.items():
@@ -94,6 +108,15 @@ class PlanarSuite(PlanarDomain):
             return super().nav_reference(state, obj, target_local)
         return member.nav_reference(state, obj, target_local)
 
+    def place_regions(
+        self, state: State, container: Object
+    ) -> list[tuple[np.ndarray, float, float]]:
+        """The container's member gives its place regions."""
+        member = self.owner(container.type)
+        if member is None:
+            return super().place_regions(state, container)
+        return member.place_regions(state, container)
+
     def approach_zone(self, type_: Type, vec: np.ndarray) -> np.ndarray | None:
         """The type's member gives the zone its generator keeps free."""
         member = self.owner(type_)
@@ -104,7 +127,7 @@ class PlanarSuite(PlanarDomain):
         member = self.owner(obj.type)
         return super().outline(state, obj) if member is None else member.outline(state, obj)
 
-    def draw_extras(self, ax, state: State) -> None:  # noqa: ANN001 - matplotlib axes
+    def draw_extras(self, ax, state: State) -> None:  # matplotlib axes
         """Each member present in the state draws its own marks."""
         present = {self.owner(o.type) for o in state.objects} - {None}
         for member in self.members.values():

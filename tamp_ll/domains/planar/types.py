@@ -10,7 +10,7 @@ from tamp_ll.domains.planar import geometry as geo
 ROBOT_FEATURES = ("x", "y", "yaw", "hand_empty", "extension")
 RECT_FEATURES = ("x", "y", "w", "l", "yaw", "held")
 X, Y, W, L, YAW, HELD = range(6)
-PAYLOAD_NAMES = ("x", "y", "yaw", "w", "l")  # see PlanarDomain.payload_features
+PAYLOAD_NAMES = ("x", "y", "yaw", "w", "l")  # see features.py: payload_features
 PAYLOAD_DIM = len(PAYLOAD_NAMES)
 HAND_EMPTY_IDX, EXTENSION_IDX = 3, 4
 

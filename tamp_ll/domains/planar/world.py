@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pymunk
 
-from tamp_ll.core.interfaces import Domain, PlanStep
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP, Domain, PlanStep
 from tamp_ll.core.structs import (
     Controller,
     GroundAtom,
@@ -32,6 +32,7 @@ from tamp_ll.core.structs import (
     Variable,
 )
 from tamp_ll.domains.planar import geometry as geo
+from tamp_ll.domains.planar.features import FeatureSpec, feature_set
 from tamp_ll.domains.planar.types import (  # noqa: F401 - the planar vocabulary, re-exported
     CONTAINER,
     ENTITY,
@@ -131,6 +132,9 @@ WALL_FLUSH_GAP = 1e-9
 SCATTER_TRIES = 50  # layouts tried per object when its approach zone is blocked
 TASK_GENERATION_TRIES = 200  # random layouts tried per problem before giving up
 MAX_CLUTTER_FRACTION = 0.25  # obstacles may cover at most this share of the room
+# Random sequential placement of rectangles jams near 55% coverage: fewer objects than this
+# (each with its gap) never fit, and trying would take minutes (domain.num_objects=[1000,1000]).
+RANDOM_PACKING_FRACTION = 0.55
 NO_CLUTTER_SIZE = (1.0, 1.0)  # obstacle size of domains without a clutter option
 
 
@@ -279,9 +283,15 @@ class PlanarDomain(Domain):
     container_types: tuple[Type, ...] = ()
 
     def __init__(
-        self, num_obstacles: int = 0, obstacle_size: Sequence[float] = NO_CLUTTER_SIZE
+        self,
+        num_obstacles: int = 0,
+        obstacle_size: Sequence[float] = NO_CLUTTER_SIZE,
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
-        """Clutter (obstacles not in the goal) is an option of the pick-and-place domains."""
+        """Clutter (obstacles not in the goal) is an option of the pick-and-place domains;
+        `features` names the feature set (the `features` config group)."""
+        self.feature_set = feature_set(features)
+        self.feature_group = self.feature_set.group
         self.num_obstacles = as_count(num_obstacles, "num_obstacles")
         self.obstacle_size = as_range(obstacle_size, "obstacle_size")
         most = int(MAX_CLUTTER_FRACTION * geo.ROOM_SIZE**2 / self.obstacle_size.high**2)
@@ -326,6 +336,13 @@ class PlanarDomain(Domain):
     def approach_zone(self, type_: Type, vec: np.ndarray) -> np.ndarray | None:
         """Floor polygon a generator keeps free so the object can be grasped; none by default."""
         return None
+
+    def place_regions(
+        self, state: State, container: Object
+    ) -> list[tuple[np.ndarray, float, float]]:
+        """(centre in the container's frame, w, l) of where `In` wants objects; its interior."""
+        vec = state[container]
+        return [(np.zeros(2), float(vec[W]), float(vec[L]))]
 
     def outline(self, state: State, obj: Object) -> np.ndarray:
         """Polygon drawn for an entity (world frame); its rectangle by default."""
@@ -484,33 +501,13 @@ class PlanarDomain(Domain):
         return frozenset(atoms)
 
     # ----- learning interface ---------------------------------------------------------
-    def payload_features(self, state: State) -> np.ndarray:
-        """The carried object's [x, y, yaw] in the robot frame and its [w, l]; zeros if none.
-
-        Where the robot can usefully stand, and how far it must extend, depends on what it
-        carries and how; the operator's own objects do not say (NavigateTo(shelf) sees only
-        the shelf).
-        """
-        held = self.held_object(state)
-        if held is None:
-            return np.zeros(PAYLOAD_DIM)
-        robot, vec = state[ROBOT], state[held]
-        local = geo.to_frame(vec[:2], robot[:2], float(robot[2]))
-        relative_yaw = geo.wrap_angle(float(vec[YAW] - robot[2]))
-        return np.array([local[0], local[1], relative_yaw, vec[W], vec[L]])
-
     def feature_names(self, ground_op: GroundOperator) -> tuple[str, ...]:
-        """robot.*, payload.*, then arg<i>.* per operator object (matches `features`)."""
-        names = [f"robot.{n}" for n in ROBOT_FEATURES] + [f"payload.{n}" for n in PAYLOAD_NAMES]
-        for i, obj in enumerate(ground_op.objects):
-            names += [f"arg{i}.{n}" for n in obj.type.feature_names]
-        return tuple(names)
+        """The composed feature set's names for this operator (features.py)."""
+        return self.feature_set.names(ground_op)
 
     def features(self, state: State, objects: Sequence[Object]) -> np.ndarray:
-        """Robot features, the payload, then each operator object's rectangle features."""
-        return np.concatenate(
-            [state[ROBOT], self.payload_features(state)] + [state[o] for o in objects]
-        )
+        """The composed feature set's features of the operator objects (features.py)."""
+        return self.feature_set.compute(self, state, objects)
 
     def aux_signals(
         self, state: State, ground_op: GroundOperator, params: np.ndarray
@@ -558,15 +555,15 @@ class PlanarDomain(Domain):
             nearest = np.stack([self.nav_reference(state, obj, t) for t in target_local])
             distance = np.linalg.norm(target_local - nearest, axis=1)
             return np.concatenate([distance[:, None], nearest, target, target_local], axis=1)
-        robot = state[ROBOT]
         if name == PICK.name:
-            vec = state[ground_op.objects[0]]
+            robot, vec = state[ROBOT], state[ground_op.objects[0]]
             reach = geo.ROBOT_RADIUS + geo.GRIPPER_MAX_LENGTH * params[:, 0]
             tip = robot[:2] + reach[:, None] * geo.heading(float(robot[2]))
             local = (tip - vec[:2]) @ geo.rotation(float(vec[YAW]))
             return np.concatenate([tip, local], axis=1)
         if name == PLACE.name:
             obj, container = ground_op.objects
+            robot = state[ROBOT]
             shift = geo.GRIPPER_MAX_LENGTH * (params[:, 0] - float(robot[EXTENSION_IDX]))
             center = state[obj][:2] + shift[:, None] * geo.heading(float(robot[2]))
             cvec = state[container]
@@ -764,7 +761,7 @@ class PlanarDomain(Domain):
 
         render_planar(self, state, Path(path), plan)
 
-    def draw_extras(self, ax, state: State) -> None:  # noqa: ANN001 - matplotlib axes
+    def draw_extras(self, ax, state: State) -> None:  # matplotlib axes
         """Domain-specific marks (handles, pockets); nothing by default."""
 
 
@@ -789,9 +786,10 @@ class ContainerDomain(PlanarDomain):
         container_wall_gap: float,
         num_obstacles: int,
         obstacle_size: Sequence[float],
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
         """A `None` length makes squares (the width is then the side)."""
-        super().__init__(num_obstacles, obstacle_size)
+        super().__init__(num_obstacles, obstacle_size, features)
         self.object_types = (self.object_type,)
         self.container_types = (self.container_type,)
         self.num_objects = as_count_range(num_objects)
@@ -805,6 +803,20 @@ class ContainerDomain(PlanarDomain):
         )
         self.object_gap = as_size(object_gap, "object_gap")
         self.container_wall_gap = as_size(container_wall_gap, "container_wall_gap")
+        self.check_objects_fit()
+
+    def check_objects_fit(self) -> None:
+        """Refuse counts whose smallest objects could not be placed at random in the room."""
+        low = self.object_width.low
+        length = low if self.object_length is None else self.object_length.low
+        footprint = (low + self.object_gap) * (length + self.object_gap)
+        most = int(RANDOM_PACKING_FRACTION * geo.ROOM_SIZE**2 / footprint)
+        if self.num_objects[0] > most:
+            raise ValueError(
+                f"num_objects={list(self.num_objects)}: objects of at least {low:g} x "
+                f"{length:g} with gap {self.object_gap:g} do not fit in the room; at most "
+                f"{most} do"
+            )
 
     def sample_container_size(self, rng: np.random.Generator) -> tuple[float, float]:
         """(w, l) of a new container."""

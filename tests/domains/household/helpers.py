@@ -11,7 +11,7 @@ from tamp_ll.domains.household.catalog import FLOOR, ROBOT
 from tamp_ll.domains.household.scene import flags_for
 from tamp_ll.domains.household.world import HouseholdDomain, entity_vector, hand_home
 
-TEST_SETTLE_STEPS = 10  # fewer than the configs' 20: the tests only need objects at rest
+TEST_SETTLE_STEPS = 240  # the configs' cap of the settle to rest
 ROOM = 4.0
 
 
@@ -37,7 +37,7 @@ def robot_at(x: float, y: float, yaw: float = 0.0) -> np.ndarray:
 
 def resting(
     type_, name: str, xy, extents, yaw: float = 0.0, base_z: float = 0.0, **flags
-) -> tuple[Object, np.ndarray]:  # noqa: ANN001
+) -> tuple[Object, np.ndarray]:
     """A body whose bottom is at `base_z`."""
     extents = np.asarray(extents, dtype=float)
     center = [float(xy[0]), float(xy[1]), base_z + float(extents[2]) / 2]

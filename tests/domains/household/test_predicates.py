@@ -25,7 +25,7 @@ BOOK_SIZE = (0.24, 0.16, 0.04)
 
 @pytest.fixture(scope="module")
 def domain():
-    return HouseholdDomain(settle_steps=5)
+    return HouseholdDomain(settle_steps=240)
 
 
 def test_on_top_of_a_table_needs_the_bottom_on_the_top_face(domain):

@@ -41,7 +41,7 @@ GRID_STEP = 0.01  # release offsets tried along a shelf level or under a bed
 
 @pytest.fixture(scope="module")
 def domain():
-    return HouseholdDomain(settle_steps=10)
+    return HouseholdDomain(settle_steps=240)
 
 
 def step(domain, state, name, objs, params=()):
@@ -74,7 +74,7 @@ def polishing_scene():
 
 @pytest.mark.parametrize(
     ("grip", "wipes"),
-    [((0.0, 0.0, 0.03), True), ((0.12, 0.0, 0.03), False), ((0.0, 0.0, 0.055), False)],
+    [((0.0, 0.0, 0.038), True), ((0.11, 0.0, 0.03), False), ((0.0, 0.0, 0.055), False)],
     ids=["pressing", "pinching-the-edge", "from-above"],
 )
 def test_the_grasp_of_the_rag_decides_a_later_clean(domain, grip, wipes):
@@ -172,7 +172,8 @@ FOOD_SIZE = (0.15, 0.14, 0.12)
 def test_a_leftover_at_the_front_keeps_the_fridge_door_open(domain, depth, closes):
     fridge = resting(FRIDGE, "fridge", (0.0, 0.0), FRIDGE_SIZE, open=1.0)
     food = resting(FOOD, "food0", (1.5, 1.5), FOOD_SIZE)
-    state = state_of(fridge, food, robot=robot_at(0.75, -0.3, np.pi))
+    # Clear of the door's swing (a quarter-disc of radius 0.55 about the hinge).
+    state = state_of(fridge, food, robot=robot_at(0.85, -0.45, np.pi))
     objs = {o.name: o for o in state.objects}
     held = holding(state, objs["food0"], 0.0, (0.0, 0.0, 0.08))
     floor = bodies.level_floors(FRIDGE_SIZE, 3)[1]
@@ -201,7 +202,7 @@ def test_fridges_and_file_cabinets_keep_their_doors_off_the_side_walls():
 
 def test_a_held_state_is_what_the_world_builds(domain):
     state, objs = polishing_scene()
-    held = step(domain, state, "GraspFromSurface", (objs["rag"], objs["table"]), (0, 0, 0.03))
-    built = holding(state, objs["rag"], 0.0, (0.0, 0.0, 0.03))
+    held = step(domain, state, "GraspFromSurface", (objs["rag"], objs["table"]), (0, 0, 0.038))
+    built = holding(state, objs["rag"], 0.0, (0.0, 0.0, 0.038))
     assert np.allclose(held[objs["rag"]], built[objs["rag"]])
     assert np.allclose(held[ROBOT], built[ROBOT])

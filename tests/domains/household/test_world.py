@@ -36,7 +36,7 @@ SETTLE_DRIFT = 0.002  # a body at rest sinks about 1 mm into its support's conta
 
 @pytest.fixture(scope="module")
 def domain():
-    return HouseholdDomain(settle_steps=10)
+    return HouseholdDomain(settle_steps=240)
 
 
 def scene():
@@ -51,7 +51,7 @@ def scene():
 
 def grasped(domain, state, objs):
     op = OPS["GraspFromSurface"].ground((objs["book0"], objs["table"]))
-    after = domain.step(state, op, np.array([0.0, 0.0, 0.03]))
+    after = domain.step(state, op, np.array([0.0, 0.0, 0.051]))
     assert after is not None, domain.last_failure
     return after
 
@@ -160,6 +160,18 @@ def test_handcrafted_draws_lie_in_the_boxes(domain):
             assert 1 <= tries <= 50
 
 
+def test_handcrafted_navigate_stops_its_tries_at_the_cap(domain):
+    state, objs = scene()
+    op = OPS["NavigateTo"].ground((objs["crate"],))
+    free, tries = domain.handcrafted_draw(state, op, np.random.default_rng(0))
+    assert tries == 6  # five base collisions, then a free pose
+    same, same_tries = domain.handcrafted_draw(state, op, np.random.default_rng(0), max_tries=6)
+    np.testing.assert_array_equal(same, free)
+    assert same_tries == 6
+    _, capped_tries = domain.handcrafted_draw(state, op, np.random.default_rng(0), max_tries=4)
+    assert capped_tries == 4
+
+
 def test_pickled_domain_plans_the_same():
     domain = family("boxing_books_up_for_storage")
     task = domain.sample_task(np.random.default_rng([0, 0, 2, 0]))
@@ -186,10 +198,10 @@ def test_render_writes_a_picture_of_a_plan(domain, tmp_path):
     holding = grasped(domain, state, objs)
     step = OPS["GraspFromSurface"].ground((objs["book0"], objs["table"]))
     path = tmp_path / "plan.png"
-    domain.render(state, path, [(step, np.array([0.0, 0.0, 0.03]), holding)])
+    domain.render(state, path, [(step, np.array([0.0, 0.0, 0.051]), holding)])
     image = mpimg.imread(path)
     assert image.shape[0] > 100 and image.std() > 0.05  # not a blank canvas
-    assert domain.step(state, step, np.array([0.0, 0.0, 0.03])) is not None  # world rebuilt
+    assert domain.step(state, step, np.array([0.0, 0.0, 0.051])) is not None  # world rebuilt
 
 
 MODEL_CASES = [(TOY, TEDDY_MODEL, 2.2), (MUG, MUG_MODEL, 1.3)]
@@ -240,7 +252,7 @@ def test_pybullet_data_models_are_built_to_their_state_box(domain, type_, model,
     # At rest in the state's pose (the teddy's rest tilt included): a settle keeps it there.
     world.sync(state)
     body = world.body_of[item[0]]
-    world.settle(20)
+    assert world.settle(240, [body])
     settled, settled_quat = world.pose(body)
     assert np.linalg.norm(settled - state[item[0]][:3]) < SETTLE_DRIFT
     assert np.allclose(settled_quat, state[item[0]][3:7], atol=SETTLE_DRIFT)

@@ -1,0 +1,25 @@
+"""The names and colours of the methods the analysis compares, in one place."""
+
+from __future__ import annotations
+
+# The base samplers a learned method is measured against (lifelong: planar / household).
+BASELINES = ("uniform", "handcrafted")
+# One colour per sampler method, in every figure.
+SAMPLER_COLORS = {
+    "uniform": "tab:gray",
+    "handcrafted": "tab:gray",
+    "nsrt": "tab:brown",
+    "specialized": "tab:blue",
+    "generic": "tab:orange",
+    "mixture": "tab:green",
+    "cd_generic": "tab:red",
+    "cd_mixture": "tab:purple",
+}
+# Lifelong methods are `<sampler>+<strategy>`; the mixture's strategies get their own shades.
+METHOD_COLORS = {"mixture+finetune": "tab:olive", "mixture+retrain": "tab:cyan"}
+OTHER_COLOR = "tab:pink"  # a method with no colour of its own (bar charts need one)
+
+
+def method_color(method: str) -> str | None:
+    """The colour of a sampler (`mixture`) or lifelong method (`mixture+replay`); None: unknown."""
+    return METHOD_COLORS.get(method) or SAMPLER_COLORS.get(method.partition("+")[0])

@@ -1,0 +1,448 @@
+"""Results that accumulate: finished jobs' small outputs under `docs/results/<study>/<job>/`.
+
+    python -m tamp_ll.analysis.results collect <run or multirun dir>... docs/results/<study>
+    python -m tamp_ll.analysis.results status docs/results/<study> [<multirun dir>...]
+        [--expect <plan.yaml>]
+
+`collect` copies the small files of every finished job (`run.json` status `finished`) into a
+folder of its own, `<label>_seed<S>_<job hash prefix>`; `status` lists which planned results
+of a study are done and which remain. The aggregators (`analysis.lifelong`,
+`analysis.offline_study`) read jobs through `discover`, from study folders and multirun
+dirs alike.
+
+A job is its resolved config (run.json's) without the keys that say how or where it ran
+(`EXECUTION_KEYS`); that config, seed included, hashed, is the job hash. A *label* is what a
+table row groups: a lifelong method, or one sampler of an offline job at its K. Under one
+label every job must have the same config but for the seed (an offline job's list of
+evaluated samplers aside), and each seed counts once: a second result for a label and seed
+is a duplicate and is skipped (the first root given wins).
+"""
+
+from __future__ import annotations
+
+import argparse
+import gzip
+import hashlib
+import json
+import shutil
+import sys
+import tempfile
+from collections import defaultdict
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+EXPERIMENTS = ("lifelong", "offline")
+# What a job's folder keeps: its identity and status, and what the aggregators read.
+SMALL_FILES = ("run.json", "summary.json", "cycles.jsonl", "forgetting.jsonl")
+SMALL_PATTERNS = ("metrics*.jsonl",)
+GZIP_ABOVE_BYTES = 64 * 1024  # larger .jsonl files are kept as <name>.gz (paper-length metrics)
+LARGE_FOLDER_BYTES = 1024 * 1024
+PARTIAL_PREFIX = ".partial-"  # a folder being collected (never read as a job)
+PLAN_FILE = "expected.yaml"
+# Keys that say how or where a job ran, not what it computed. run.json's own `config_hash`
+# covers them (it leaves out only resume, progress and hydra), so the same job run on two
+# machines, or with more workers, hashes differently there; the job hash leaves them out.
+EXECUTION_KEYS = (
+    "resume",
+    "progress",
+    "hydra",
+    "logger",
+    "torch_threads",
+    "trainer",
+    "render_plans",
+    "aux_norm.cache_dir",
+    "lifelong.workers",
+    "offline.workers",
+    "offline.cache_demonstrations",
+)
+# Keys free to differ under one label (besides the seed): which samplers an offline job
+# evaluated does not change one sampler's result at its K.
+LABEL_FREE_KEYS = {"offline": ("offline.eval_samplers",)}
+
+
+class MixedConfigsError(ValueError):
+    """Jobs under one label whose configs differ beyond the seed."""
+
+
+def _without(config: dict[str, Any], dotted: Iterable[str]) -> dict[str, Any]:
+    out = json.loads(json.dumps(config, default=str))  # a deep copy
+    for key in dotted:
+        *parents, last = key.split(".")
+        node = out
+        for part in parents:
+            node = node.get(part) if isinstance(node, dict) else None
+        if isinstance(node, dict):
+            node.pop(last, None)
+    return out
+
+
+def _hash(config: dict[str, Any]) -> str:
+    return hashlib.sha256(json.dumps(config, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def _flat(config: Any, prefix: str = "") -> dict[str, Any]:
+    if not isinstance(config, dict):
+        return {prefix[:-1]: config}
+    out: dict[str, Any] = {}
+    for key, value in config.items():
+        out.update(_flat(value, f"{prefix}{key}."))
+    return out
+
+
+def config_differences(a: dict[str, Any], b: dict[str, Any]) -> list[str]:
+    """The dotted keys whose values differ between two configs."""
+    fa, fb = _flat(a), _flat(b)
+    return sorted(k for k in set(fa) | set(fb) if fa.get(k, "<absent>") != fb.get(k, "<absent>"))
+
+
+def read_jsonl(path: Path) -> list[dict[str, Any]]:
+    """The records of a JSONL file, or of its collected `<name>.gz` copy."""
+    if not path.exists() and path.with_name(path.name + ".gz").exists():
+        text = gzip.decompress(path.with_name(path.name + ".gz").read_bytes()).decode()
+    else:
+        text = path.read_text()
+    return [json.loads(line) for line in text.splitlines() if line.strip()]
+
+
+@dataclass(frozen=True)
+class Job:
+    """One finished job's folder: its summary and (from run.json) its resolved config."""
+
+    path: Path
+    summary: dict[str, Any]
+    config: dict[str, Any] | None  # None: a folder without run.json (hand-made)
+
+    @property
+    def experiment(self) -> str:
+        """lifelong or offline."""
+        return str(self.summary["experiment"])
+
+    @property
+    def seed(self) -> int:
+        """The job's seed."""
+        return int(self.summary["seed"])
+
+    @property
+    def job_hash(self) -> str | None:
+        """The hash of what the job computed (its config without EXECUTION_KEYS)."""
+        return None if self.config is None else _hash(_without(self.config, EXECUTION_KEYS))
+
+    def label_config(self) -> dict[str, Any] | None:
+        """The config every job of one of its labels must share (no seed, no free keys)."""
+        if self.config is None:
+            return None
+        free = ("seed", *EXECUTION_KEYS, *LABEL_FREE_KEYS.get(self.experiment, ()))
+        return _without(self.config, free)
+
+    def results(self) -> list[Result]:
+        """The labels this job fills: its method, or each evaluated sampler at its K."""
+        if self.experiment == "lifelong":
+            method = str(self.summary["method"])
+            return [Result(method, method, self.seed, self)]
+        k = int(self.summary["num_train_problems"])
+        return [Result(f"{name} K={k}", name, self.seed, self) for name in self.summary["samplers"]]
+
+    def folder_name(self) -> str:
+        """`<label>_seed<S>_<job hash prefix>`: stable across machines, unique per job."""
+        if self.experiment == "lifelong":
+            label = str(self.summary["method"])
+        else:
+            domain, k = self.summary.get("domain", "domain"), self.summary["num_train_problems"]
+            label = f"offline_{domain}_k{k}"
+        slug = "".join(c if c.isalnum() or c in "-." else "_" for c in label.replace("/", "_"))
+        return f"{slug}_seed{self.seed}_{(self.job_hash or 'nohash')[:8]}"
+
+
+@dataclass(frozen=True)
+class Result:
+    """One label's result from one job (a lifelong run, or one sampler of an offline job)."""
+
+    label: str  # what a table row (and a cell of `status`) groups by
+    name: str  # the lifelong method, or the offline sampler entry
+    seed: int
+    job: Job
+
+
+@dataclass(frozen=True)
+class Discovery:
+    """The results under some roots, one per (label, seed), and what was left out."""
+
+    results: tuple[Result, ...]
+    duplicates: tuple[tuple[Path, Path], ...] = ()  # (skipped job, the job kept instead)
+    unfinished: tuple[tuple[Path, str], ...] = ()  # (job dir, its run.json status)
+    jobs: tuple[Job, ...] = ()  # every job with a kept result, in order
+
+    def note(self) -> str | None:
+        """One line about skipped duplicates, or None."""
+        if not self.duplicates:
+            return None
+        skipped = sorted({str(p) for p, _ in self.duplicates})
+        return (
+            f"note: skipped {len(skipped)} duplicate job(s) (same config and seed as one "
+            f"already read): {', '.join(skipped[:3])}{' ...' if len(skipped) > 3 else ''}"
+        )
+
+
+def _job_dirs(root: Path) -> list[Path]:
+    dirs = {p.parent for name in ("summary.json", "run.json") for p in root.rglob(name)}
+    return sorted(d for d in dirs if not any(part.startswith(PARTIAL_PREFIX) for part in d.parts))
+
+
+def discover(roots: Path | Sequence[Path], experiments: Sequence[str] = EXPERIMENTS) -> Discovery:
+    """Every finished job's results under `roots` (study folders or multirun dirs).
+
+    Raises MixedConfigsError when two jobs under one label differ beyond the seed.
+    """
+    roots = [roots] if isinstance(roots, Path) else list(roots)
+    kept: dict[tuple[str, int], Result] = {}
+    reference: dict[str, Result] = {}  # per label: the first result with a config
+    duplicates, unfinished, jobs = [], [], []
+    seen_dirs: set[Path] = set()
+    for root in roots:
+        for folder in _job_dirs(root):
+            if folder.resolve() in seen_dirs:
+                continue
+            seen_dirs.add(folder.resolve())
+            run = _read_json(folder / "run.json")
+            if run is not None and run.get("status") != "finished":
+                unfinished.append((folder, str(run.get("status"))))
+                continue
+            summary = _read_json(folder / "summary.json")
+            if summary is None or summary.get("experiment") not in experiments:
+                continue
+            if summary.get("interrupted"):
+                unfinished.append((folder, "interrupted"))
+                continue
+            job = Job(folder, summary, None if run is None else run.get("config"))
+            used = False
+            for result in job.results():
+                _check_same_config(reference, result)
+                key = (result.label, result.seed)
+                if key in kept:
+                    duplicates.append((folder, kept[key].job.path))
+                    continue
+                kept[key] = result
+                used = True
+            if used:
+                jobs.append(job)
+    return Discovery(tuple(kept.values()), tuple(duplicates), tuple(unfinished), tuple(jobs))
+
+
+def _check_same_config(reference: dict[str, Result], result: Result) -> None:
+    config = result.job.label_config()
+    if config is None:
+        return
+    first = reference.setdefault(result.label, result)
+    first_config = first.job.label_config()
+    if first is result or _hash(first_config) == _hash(config):
+        return
+    changed = config_differences(first_config, config)
+    raise MixedConfigsError(
+        f"mixed configs under {result.label}: {first.job.path} and {result.job.path} differ "
+        f"in {', '.join(changed[:5])}{' ...' if len(changed) > 5 else ''}"
+    )
+
+
+def _read_json(path: Path) -> dict[str, Any] | None:
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+# ----- collect ----------------------------------------------------------------------------
+def small_files(folder: Path) -> list[Path]:
+    """The files of a job folder that a study keeps (no banks, stores, caches, workspace)."""
+    found = [folder / name for name in SMALL_FILES if (folder / name).is_file()]
+    for pattern in SMALL_PATTERNS:
+        found += sorted(p for p in folder.glob(pattern) if p.is_file())
+    return found
+
+
+def copy_job(job: Job, dest: Path) -> Path:
+    """Copy a job's small files into dest/<folder name>/ (whole or not at all)."""
+    target = dest / job.folder_name()
+    partial = Path(tempfile.mkdtemp(prefix=PARTIAL_PREFIX, dir=dest))
+    try:
+        for source in small_files(job.path):
+            if source.suffix == ".jsonl" and source.stat().st_size > GZIP_ABOVE_BYTES:
+                data = gzip.compress(source.read_bytes(), mtime=0)  # same bytes on every copy
+                (partial / f"{source.name}.gz").write_bytes(data)
+            else:
+                shutil.copyfile(source, partial / source.name)
+        partial.chmod(0o755)
+        partial.rename(target)
+    except BaseException:
+        shutil.rmtree(partial, ignore_errors=True)
+        raise
+    return target
+
+
+def collect(sources: Sequence[Path], dest: Path) -> tuple[list[Path], int, Discovery]:
+    """Copy every finished job under `sources` not yet in `dest`: (new folders, jobs already
+    there, the discovery). Raises MixedConfigsError (before writing) on mixed configs."""
+    found = discover([dest, *sources] if dest.exists() else list(sources))
+    in_dest = {j.path for j in found.jobs if dest in j.path.parents}
+    new = [j for j in found.jobs if j.path not in in_dest]
+    for job in new:
+        if job.config is None:
+            raise ValueError(f"{job.path} has no run.json: only tamp_ll runs can be collected")
+        if (dest / job.folder_name()).exists():
+            raise ValueError(f"{dest / job.folder_name()} exists and holds another job")
+    already = {p for p, kept in found.duplicates if kept in in_dest and p not in in_dest}
+    if not new and not already:
+        where = ", ".join(map(str, sources))
+        raise ValueError(f"no finished lifelong or offline job under {where}")
+    dest.mkdir(parents=True, exist_ok=True)
+    return [copy_job(job, dest) for job in new], len(already), found
+
+
+def folder_bytes(folder: Path) -> int:
+    """Total size of the files in a folder."""
+    return sum(p.stat().st_size for p in folder.rglob("*") if p.is_file())
+
+
+# ----- status -----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Plan:
+    """A study's planned results: label -> seeds."""
+
+    seeds: dict[str, tuple[int, ...]]
+
+
+def read_plan(path: Path) -> Plan:
+    """Parse a plan file (yaml or json; see README, "Results that accumulate").
+
+    jobs:
+      - {labels: [uniform, mixture+replay], seeds: [0, 1]}
+      - {labels: [uniform, mixture], k: [50, 500], seeds: [0, 1, 2]}  # offline: "<label> K=<k>"
+    """
+    try:
+        data = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise ValueError(f"cannot read plan {path}: {exc}".splitlines()[0]) from exc
+    entries = data.get("jobs") if isinstance(data, dict) else None
+    if not isinstance(entries, list) or not entries:
+        raise ValueError(f"plan {path}: expected a non-empty list under `jobs`")
+    seeds: dict[str, list[int]] = defaultdict(list)
+    for i, entry in enumerate(entries):
+        where = f"plan {path}: jobs[{i}]"
+        if not isinstance(entry, dict) or set(entry) - {"labels", "seeds", "k"}:
+            raise ValueError(f"{where}: expected keys labels, seeds and optionally k")
+        labels, entry_seeds, ks = entry.get("labels"), entry.get("seeds"), entry.get("k")
+        if not isinstance(labels, list) or not labels or any(type(x) is not str for x in labels):
+            raise ValueError(f"{where}: labels must be a non-empty list of strings")
+        for name, values in (("seeds", entry_seeds), ("k", ks)):
+            if values is None and name == "k":
+                continue
+            ints = isinstance(values, list) and all(type(v) is int for v in values)
+            if not ints or not values:
+                raise ValueError(f"{where}: {name} must be a non-empty list of integers")
+        for label in labels:
+            for full in [label] if ks is None else [f"{label} K={k}" for k in ks]:
+                seeds[full] += [s for s in entry_seeds if s not in seeds[full]]
+    return Plan({label: tuple(sorted(s)) for label, s in seeds.items()})
+
+
+def _seeds(values: Iterable[int]) -> str:
+    values = sorted(values)
+    return ", ".join(map(str, values)) if values else "-"
+
+
+def status_report(study: Path, found: Discovery, plan: Plan | None) -> str:
+    """Which planned results are done (collected or not yet) and which remain."""
+    done: dict[str, set[int]] = defaultdict(set)
+    outside: dict[str, set[int]] = defaultdict(set)  # done, but not collected into the study
+    for r in found.results:
+        done[r.label].add(r.seed)
+        if study not in r.job.path.parents:
+            outside[r.label].add(r.seed)
+    planned = plan.seeds if plan is not None else {label: () for label in sorted(done)}
+    lines = []
+    if plan is not None:
+        total = sum(len(s) for s in planned.values())
+        have = sum(len(set(s) & done[label]) for label, s in planned.items())
+        lines.append(f"{study}: {have} of {total} planned results (label x seed) done, "
+                     f"{total - have} to run")  # fmt: skip
+    else:
+        lines.append(f"{study}: {len(found.results)} results done (no plan: pass --expect or "
+                     f"write {study / PLAN_FILE})")  # fmt: skip
+    lines += ["", "| label | done seeds | not collected yet | to run |", "|---|---|---|---|"]
+    for label, seeds in planned.items():
+        todo = set(seeds) - done[label]
+        lines.append(f"| {label} | {_seeds(done[label])} | {_seeds(outside[label])} "
+                     f"| {_seeds(todo)} |")  # fmt: skip
+    if plan is not None:
+        for label in sorted(set(done) - set(planned)):
+            lines.append(f"| {label} (not planned) | {_seeds(done[label])} "
+                         f"| {_seeds(outside[label])} | - |")  # fmt: skip
+    if found.unfinished:
+        lines += ["", "Not finished (not counted):"]
+        lines += [f"- {path}: {state}" for path, state in found.unfinished]
+    return "\n".join(lines)
+
+
+# ----- command line -----------------------------------------------------------------------
+def main(argv: Sequence[str] | None = None) -> None:
+    """`collect` or `status` (see the module docstring)."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    commands = parser.add_subparsers(dest="command", required=True)
+    collect_cmd = commands.add_parser("collect", help="copy finished jobs into a study folder")
+    collect_cmd.add_argument("paths", type=Path, nargs="+", metavar="SOURCE... STUDY_DIR")
+    status_cmd = commands.add_parser("status", help="which planned results are done")
+    status_cmd.add_argument("study", type=Path)
+    status_cmd.add_argument("more", type=Path, nargs="*", help="multirun dirs not yet collected")
+    status_cmd.add_argument("--expect", type=Path, default=None,
+                            help=f"the plan (default: STUDY/{PLAN_FILE} if there)")  # fmt: skip
+    args = parser.parse_args(argv)
+    try:
+        if args.command == "collect":
+            _collect_command(parser, args.paths)
+        else:
+            _status_command(args.study, args.more, args.expect)
+    except ValueError as exc:  # MixedConfigsError and bad input: one line, nothing written
+        parser.exit(2, f"error: {exc}\n")
+
+
+def _collect_command(parser: argparse.ArgumentParser, paths: list[Path]) -> None:
+    if len(paths) < 2:
+        parser.exit(2, "error: collect needs at least one source and the study dir\n")
+    *sources, dest = paths
+    for source in sources:
+        if not source.is_dir():
+            raise ValueError(f"no such directory: {source}")
+    if dest.exists() and not dest.is_dir():
+        raise ValueError(f"{dest} exists and is not a directory")
+    added, already, found = collect(sources, dest)
+    for folder in added:
+        size = folder_bytes(folder)
+        print(f"{folder} ({size / 1024:.0f} KiB)")
+        if size > LARGE_FOLDER_BYTES:
+            print(f"warning: {folder} holds {size / 1e6:.1f} MB", file=sys.stderr)
+    line = f"collected {len(added)} job(s) into {dest} ({already} already there)"
+    left = [(p, s) for p, s in found.unfinished if dest not in p.parents]
+    if left:
+        shown = ", ".join(f"{path} ({state})" for path, state in left[:3])
+        line += f"; left out {len(left)} unfinished: {shown}"
+    print(line)
+
+
+def _status_command(study: Path, more: list[Path], expect: Path | None) -> None:
+    if not study.is_dir():
+        raise ValueError(f"no such directory: {study} (collect into it, or write its {PLAN_FILE})")
+    for path in more:
+        if not path.is_dir():
+            raise ValueError(f"no such directory: {path}")
+    if expect is None and (study / PLAN_FILE).exists():
+        expect = study / PLAN_FILE
+    plan = read_plan(expect) if expect is not None else None
+    found = discover([study, *more])
+    print(status_report(study, found, plan))
+
+
+if __name__ == "__main__":
+    main()

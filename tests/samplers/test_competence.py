@@ -1,0 +1,186 @@
+"""The competence weighting: exact posteriors, floors, the outcome channel, the ledger."""
+
+import numpy as np
+import pytest
+
+from tamp_ll.core.interfaces import SampleOutcome, Sampler
+from tamp_ll.planning import PlannerConfig, SeSamEPlanner
+from tamp_ll.samplers.competence import CompetenceWeighting, EvidenceLedger, entry_key
+from tamp_ll.samplers.mixture import MixtureSampler
+from tests.helpers.toy_domain import InOrderPlanner, ToyDomain
+from tests.samplers.test_samplers import FixedModel, fixed_bank, toy_call
+
+BASE = entry_key("toy", "Fill[slot]", "uniform", "")
+SPEC = entry_key("toy", "Fill[slot]", "specialized", "specialized:Fill[slot]")
+GEN = entry_key("toy", "Fill[slot]", "generic", "generic:Fill")
+
+
+def test_hand_made_outcomes_give_exact_beta_parameters():
+    w = CompetenceWeighting(outcome="pass", prior=(1.0, 2.0))
+    w.observe(SPEC, True)
+    w.observe(SPEC, False)
+    w.observe(BASE, True, cost=3)  # 3 samples: 1 pass, 2 internal tries failed
+    w.observe(SPEC, True)
+    w.observe_plan([0, 3])  # calls 0 and 3 make the returned plan
+    assert w.problem == {SPEC: [2, 1, 2, 1], BASE: [1, 2, 0, 3]}
+    assert w.beta(SPEC) == (3.0, 3.0) and w.beta(BASE) == (2.0, 4.0)
+    assert w.beta(GEN) == (1.0, 2.0)  # no evidence: the prior
+    w.outcome = "plan"
+    assert w.beta(SPEC) == (3.0, 3.0) and w.beta(BASE) == (1.0, 5.0)
+    w.outcome = "mix"
+    assert w.beta(BASE) == (1.5, 4.5)
+    w.reset()  # no ledger: the problem's evidence carries over to the next problem
+    assert w.problem == {} and w.posterior == {SPEC: [2, 1, 2, 1], BASE: [1, 2, 0, 3]}
+    w.observe(SPEC, False)
+    # mix: posterior [2, 1, 2, 1] plus this problem's [0, 1, 0, 0], half of each outcome
+    assert w.beta(SPEC) == (1.0 + 0.5 * (2 + 2), 2.0 + 0.5 * (2 + 1))
+    # A ledger state: planned from its posterior, nothing carried over between problems.
+    w.load_state({"posterior": {GEN: [4, 0, 1, 3]}, "carry_over": False})
+    w.observe(GEN, True)
+    w.reset()
+    assert w.posterior == {GEN: [4, 0, 1, 3]}
+
+
+def test_the_ledger_merges_in_index_order_and_applies_the_update_rule():
+    ledger = EvidenceLedger(merge_every=2, at_update="decay", decay=0.5)
+    assert ledger.chunks([3, 4, 5, 6, 7, 8]) == [[3], [4, 5], [6, 7], [8]]
+    ledger.add(0, {SPEC: [1, 1, 0, 2]})
+    assert ledger.planning_state()["posterior"] == {}  # the chunk [0, 1] is not over
+    ledger.add(1, {SPEC: [2, 0, 2, 0], BASE: [0, 4, 0, 4]})
+    assert ledger.planning_state() == {"posterior": {SPEC: [3, 1, 2, 2], BASE: [0, 4, 0, 4]},
+                                       "carry_over": False}  # fmt: skip
+    ledger.add(2, {GEN: [1, 0, 1, 0]})
+    ledger.at_update(["specialized:Fill[slot]", "generic:Other"])  # the base is never touched
+    assert ledger.merged == {SPEC: [1.5, 0.5, 1, 1], BASE: [0, 4, 0, 4], GEN: [1, 0, 1, 0]}
+    assert ledger.chunk_start == ledger.merged  # an update starts a chunk
+    restored = EvidenceLedger(2, "reset", state=ledger.state())
+    restored.at_update(["generic:Fill"])
+    assert restored.merged[GEN] == [0, 0, 0, 0] and restored.merged[SPEC] == [1.5, 0.5, 1, 1]
+
+
+def drive(rule: str, failing: str, posterior=None, calls: int = 200) -> np.ndarray:
+    """Calls at one state whose outcome passes unless `failing` drew; its share per call."""
+    domain, state, op = toy_call()
+    weighting = CompetenceWeighting(rule=rule)
+    bank = fixed_bank(specialized=FixedModel(0.9, 0.0), generic=FixedModel(0.9, 0.0))
+    sampler = MixtureSampler(domain, weighting=weighting, bank=bank)
+    if posterior:
+        weighting.load_state({"posterior": posterior})
+    rng = np.random.default_rng(0)
+    sampler.reset()
+    shares = []
+    for _ in range(calls):
+        _, source, cost = sampler.sample_with_cost(state, op, rng)
+        sampler.observe(SampleOutcome(op, source, source != failing, cost))
+        assert sum(sampler.last_weights.values()) == pytest.approx(1.0)
+        shares.append(sampler.last_weights[failing])
+    return np.array(shares)
+
+
+@pytest.mark.parametrize("rule, within", [("ucb", 2), ("thompson", 3)])
+def test_a_component_that_always_fails_falls_to_the_floor(rule, within):
+    # The generic model used to work (5 passes, e.g. before a model update); now it fails.
+    shares = drive(rule, "generic", {GEN: [5.0, 0.0, 0.0, 0.0]})
+    assert shares[0] == pytest.approx(0.9)  # first the best: 1 - base floor 0.05 - 0.05
+    assert np.all(shares[within:] == pytest.approx(0.05))  # then the floor, for good
+    assert shares[within - 1] > 0.05
+
+
+@pytest.mark.parametrize("rule, within", [("ucb", 1), ("thompson", 2)])
+def test_a_base_that_always_fails_falls_to_its_floor(rule, within):
+    shares = drive(rule, "uniform")
+    assert shares[:within].max() >= 0.2  # the base floor (0.2) while nothing beats the base
+    assert np.all(shares[within:] == pytest.approx(0.05))  # beaten: the common floor
+
+
+def test_a_type_without_a_specialized_model_gets_no_fixed_half():
+    domain, state, op = toy_call()
+    weighting = CompetenceWeighting(rule="ucb")
+    sampler = MixtureSampler(
+        domain, weighting=weighting, bank=fixed_bank(generic=FixedModel(0.9, 0))
+    )
+    rng = np.random.default_rng(0)
+    sampler.sample_with_cost(state, op, rng)
+    assert sampler.last_weights == pytest.approx({"uniform": 0.95, "generic": 0.05})  # a tie
+    for _ in range(5):
+        _, source, _ = sampler.sample_with_cost(state, op, rng)
+        sampler.observe(SampleOutcome(op, source, source == "generic"))
+    assert sampler.last_weights["generic"] == pytest.approx(0.95)
+
+
+class CostlyRecorder(Sampler):
+    """Proposes 0.6 (passes) at 3 samples a call; records what the planner reports."""
+
+    def __init__(self) -> None:
+        self.outcomes, self.plans = [], []
+
+    def sample(self, state, ground_op, rng):
+        return np.array([0.6]), "costly"
+
+    def sample_with_cost(self, state, ground_op, rng, max_cost=None):
+        return np.array([0.6]), "costly", 3
+
+    def observe(self, outcome):
+        self.outcomes.append(outcome)
+
+    def observe_plan(self, plan_calls):
+        self.plans.append(list(plan_calls))
+
+
+def test_outcomes_are_reported_only_for_counted_calls():
+    domain = ToyDomain(2)
+    task = domain.sample_task(np.random.default_rng(0))
+    recorder = CostlyRecorder()
+    planner = SeSamEPlanner(
+        domain, PlannerConfig(max_samples_total=5, max_samples_per_step=2),
+        backend=InOrderPlanner(2),
+    )  # fmt: skip
+    result = planner.solve(task, recorder, np.random.default_rng(0))
+    # The first call is counted (3 of B = 5); the second would cross B: not counted, no outcome.
+    assert not result.solved and len(result.attempts) == 1
+    first_op = result.attempts[0].ground_op
+    assert recorder.outcomes == [SampleOutcome(first_op, "costly", True, 3)]
+    assert recorder.plans == [[]]
+    recorder = CostlyRecorder()
+    planner = SeSamEPlanner(domain, PlannerConfig(max_samples_total=6, max_samples_per_step=2),
+                            backend=InOrderPlanner(2))  # fmt: skip
+    result = planner.solve(task, recorder, np.random.default_rng(0))
+    assert result.solved and [o.passed for o in recorder.outcomes] == [True, True]
+    assert recorder.plans == [result.plan_attempts] == [[0, 1]]
+
+
+def test_the_mixture_learns_exactly_what_the_planner_reports():
+    domain = ToyDomain(2)
+    bank = fixed_bank(specialized=FixedModel(0.9, 0.0), generic=FixedModel(0.1, 0.0))
+    weighting = CompetenceWeighting()
+    sampler = MixtureSampler(domain, weighting=weighting, bank=bank)
+    planner = SeSamEPlanner(
+        domain, PlannerConfig(max_samples_per_step=5), backend=InOrderPlanner(2)
+    )
+    expected: dict[str, list[float]] = {}
+    names = {"uniform": BASE, "specialized": SPEC, "generic": GEN}
+    for i in range(4):
+        result = planner.solve(
+            domain.sample_task(np.random.default_rng(i)), sampler, np.random.default_rng(i)
+        )
+        for position, attempt in enumerate(result.attempts):
+            row = expected.setdefault(names[attempt.source], [0, 0, 0, 0])
+            row[0 if attempt.valid else 1] += 1
+            row[2 if position in result.plan_attempts else 3] += 1
+        assert result.solved
+    sampler.reset()  # carries the last problem over
+    assert weighting.posterior == expected
+    assert expected[GEN][0] == 0 and expected[SPEC][1] == 0  # generic 0.1 fails, spec passes
+
+
+def test_combined_with_geometric_the_mass_above_the_floors_follows_rate_times_weight():
+    domain, state, op = toy_call()
+    weighting = CompetenceWeighting(rule="ucb", combine_geometric=True)
+    bank = fixed_bank(specialized=FixedModel(0.9, 0.01), generic=FixedModel(0.9, 1.0))
+    sampler = MixtureSampler(domain, weighting=weighting, bank=bank)
+    sampler.sample_with_cost(state, op, np.random.default_rng(0))
+    # Equal rates (no evidence): the geometric weights 1/1 : 1/0.01 : 1/1 split the 0.7 left.
+    inverse = np.array([1 / (1 + 1e-6), 1 / (0.01 + 1e-6), 1 / (1 + 1e-6)])
+    expected = np.array([0.2, 0.05, 0.05]) + 0.7 * inverse / inverse.sum()
+    assert list(sampler.last_weights.values()) == pytest.approx(expected.tolist())
+    assert weighting.needs_norm and not CompetenceWeighting().needs_norm
