@@ -6,7 +6,6 @@ import math
 from collections.abc import Callable
 from typing import Any, cast
 
-import lightning as L
 import numpy as np
 import torch
 from torch import nn
@@ -21,6 +20,7 @@ from tamp_ll.models.sampling import (
     model_schedule,
 )
 from tamp_ll.models.scaling import as_tensor, box_to_unit, fit_range, unit_to_box
+from tamp_ll.models.warm_start import WarmStartedModule
 
 MIN_TIME_EMBEDDING_DIM = 8
 
@@ -45,7 +45,7 @@ def sinusoidal_embedding(t: torch.Tensor, dim: int) -> torch.Tensor:
     return emb
 
 
-class DiffusionModel(L.LightningModule):
+class DiffusionModel(WarmStartedModule):
     """Noise head and aux head over a shared MLP trunk of [scaled x, phi_t, emb(t)].
 
     The aux head reads the trunk at (x, clean phi, t = 0) and predicts the aux signals z;
@@ -134,17 +134,6 @@ class DiffusionModel(L.LightningModule):
     def training_step(self, batch: Batch, batch_idx: int) -> torch.Tensor:
         """Sum of the parts' losses (one part, or old + new under replay)."""
         return cast(torch.Tensor, sum(self.part_loss(*part) for part in batch))
-
-    def configure_optimizers(self) -> torch.optim.Optimizer:
-        """Adam with PyTorch defaults apart from the learning rate (its state carried over)."""
-        optimizer = torch.optim.Adam(self.parameters(), lr=self.config.learning_rate)
-        if self.optimizer_state is not None:
-            optimizer.load_state_dict(self.optimizer_state)
-        return optimizer
-
-    def on_train_end(self) -> None:
-        """Keep the optimizer's state for the next warm-started fit."""
-        self.optimizer_state = self.trainer.optimizers[0].state_dict()
 
     def reset_optimizer(self) -> None:
         """Forget Adam's moments (a fresh fit)."""

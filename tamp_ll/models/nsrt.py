@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from typing import Any, cast
 
-import lightning as L
 import numpy as np
 import torch
 from torch import nn
@@ -12,6 +11,7 @@ from torch import nn
 from tamp_ll.models.config import NSRTConfig, TrainerSettings
 from tamp_ll.models.fitting import Batch, fit_module
 from tamp_ll.models.scaling import as_tensor, box_to_unit, fit_range, unit_to_box
+from tamp_ll.models.warm_start import WarmStartedModule
 
 
 def mlp(inputs: int, outputs: int, hidden: int, layers: int) -> nn.Sequential:
@@ -25,25 +25,7 @@ def mlp(inputs: int, outputs: int, hidden: int, layers: int) -> nn.Sequential:
     return nn.Sequential(*modules)
 
 
-class _WarmStartedNet(L.LightningModule):
-    """A network whose Adam continues from the state of its previous fit."""
-
-    config: NSRTConfig
-    optimizer_state: dict[str, Any] | None
-
-    def configure_optimizers(self) -> torch.optim.Optimizer:
-        """Adam, continuing from the state of the previous fit when there is one."""
-        optimizer = torch.optim.Adam(self.parameters(), lr=self.config.learning_rate)
-        if self.optimizer_state is not None:
-            optimizer.load_state_dict(self.optimizer_state)
-        return optimizer
-
-    def on_train_end(self) -> None:
-        """Keep Adam's moments for the next warm-started fit."""
-        self.optimizer_state = self.trainer.optimizers[0].state_dict()
-
-
-class GaussianRegressor(_WarmStartedNet):
+class GaussianRegressor(WarmStartedModule):
     """x -> mean and diagonal log-variance of scaled params, trained by Gaussian NLL."""
 
     def __init__(self, x_dim: int, phi_dim: int, config: NSRTConfig) -> None:
@@ -69,7 +51,7 @@ class GaussianRegressor(_WarmStartedNet):
         return cast(torch.Tensor, sum(self.part_loss(*part) for part in batch))
 
 
-class BinaryClassifier(_WarmStartedNet):
+class BinaryClassifier(WarmStartedModule):
     """(x, phi) -> logit of "this sample succeeds", class-balanced BCE."""
 
     pos_weight: torch.Tensor  # a buffer
