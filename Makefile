@@ -25,8 +25,9 @@ run: setup
 solve: setup
 	$(PY) -m tamp_ll.run experiment=solve domain=books sampler=uniform num_problems=20 seed=0
 
+# The hash seed tamp_ll/run.py pins for every run (the task planner's skeletons depend on it).
 test: setup
-	$(PY) -m pytest
+	PYTHONHASHSEED=0 $(PY) -m pytest
 
 lint: setup
 	$(VENV)/bin/ruff check tamp_ll tests
@@ -78,10 +79,10 @@ gallery: setup
 gallery-household: setup
 	$(PY) -m tamp_ll.analysis.gallery --household --out docs/household
 
-# The lifelong results of the README: the `small` preset; uniform and the mixture with replay /
-# finetune on 3 seeds, mixture+retrain and the single-model methods on LIFELONG_SEEDS_SHORT.
-# LIFELONG_SINGLES=generic,specialized,nsrt adds the NSRT baseline (its rejection sampler
-# costs about 1.5 ms a sample here: roughly 45 minutes a run, not measured).
+# The lifelong results of the README: the `small` preset, 3 seeds each: uniform; the mixture
+# with replay, finetune (with the forgetting evaluation) and retrain; the single-model methods
+# generic and specialized with replay. NSRT + replay (its rejection sampler costs about 1.5 ms
+# a sample here) runs on LIFELONG_SEEDS_SHORT (=0,1,2 for every seed).
 LIFELONG_DIR ?= multirun/lifelong_small
 LIFELONG_SEEDS ?= 0,1,2
 LIFELONG_SEEDS_SHORT ?= 0
@@ -91,12 +92,14 @@ LIFELONG_SWEEP = $(PY) -m tamp_ll.run -m experiment=lifelong lifelong=small \
 lifelong-small: setup
 	rm -rf $(LIFELONG_DIR)
 	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=uniform hydra.sweep.dir=$(LIFELONG_DIR)/uniform
-	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay,finetune \
-		lifelong.forgetting_eval=true hydra.sweep.dir=$(LIFELONG_DIR)/mixture_forgetting
-	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS_SHORT) sampler=mixture strategy=retrain \
-		hydra.sweep.dir=$(LIFELONG_DIR)/mixture_retrain
-	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS_SHORT) sampler=$(LIFELONG_SINGLES) strategy=replay \
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay,retrain \
+		hydra.sweep.dir=$(LIFELONG_DIR)/mixture
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=finetune \
+		lifelong.forgetting_eval=true hydra.sweep.dir=$(LIFELONG_DIR)/mixture_finetune
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=$(LIFELONG_SINGLES) strategy=replay \
 		hydra.sweep.dir=$(LIFELONG_DIR)/single_models
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS_SHORT) sampler=nsrt strategy=replay \
+		hydra.sweep.dir=$(LIFELONG_DIR)/nsrt
 	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
 
 # The outcome-aware mixture (issue 16) beside those runs: competence on seeds 0-2, and its

@@ -2,8 +2,29 @@
 
 from __future__ import annotations
 
-from tamp_ll.config.schema import register_schemas
-from tamp_ll.experiments.launch import main
+import os
+import sys
+
+# pyperplan's hFF iterates sets of strings, so its skeletons (and every count after them) depend
+# on Python's hash seed: a run re-executes itself once with the seed pinned, unless the user set
+# one. Joblib and worker processes inherit it. (`make test` pins the same value.)
+HASH_SEED = "0"
+
+
+def pin_hash_seed() -> None:
+    """Re-execute this process with PYTHONHASHSEED pinned (same pid, same arguments)."""
+    if os.environ.get("PYTHONHASHSEED", "random") != "random":
+        return
+    os.environ["PYTHONHASHSEED"] = HASH_SEED
+    sys.stdout.flush()
+    os.execv(sys.executable, [sys.executable, *sys.orig_argv[1:]])
+
+
+if __name__ == "__main__":
+    pin_hash_seed()
+
+from tamp_ll.config.schema import register_schemas  # noqa: E402
+from tamp_ll.experiments.launch import main  # noqa: E402
 
 # Schemas and the `${run_id:}` resolver must exist before Hydra composes (joblib workers too).
 register_schemas()

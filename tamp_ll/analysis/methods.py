@@ -23,3 +23,11 @@ OTHER_COLOR = "tab:pink"  # a method with no colour of its own (bar charts need 
 def method_color(method: str) -> str | None:
     """The colour of a sampler (`mixture`) or lifelong method (`mixture+replay`); None: unknown."""
     return METHOD_COLORS.get(method) or SAMPLER_COLORS.get(method.partition("+")[0])
+
+
+DEFAULT_FEATURES = "operator"  # the paper's feature group: labels carry no suffix for it
+
+
+def features_suffix(group: str) -> str:
+    """What a method's label gains under another feature group: `mixture+replay [scene]`."""
+    return "" if group == DEFAULT_FEATURES else f" [{group}]"

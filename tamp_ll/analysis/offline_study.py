@@ -25,7 +25,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from tamp_ll.analysis.methods import method_color
+from tamp_ll.analysis.methods import features_suffix, method_color
 from tamp_ll.analysis.results import Discovery, discover
 from tamp_ll.analysis.stats import mean_se
 from tamp_ll.core.io import outputs_line
@@ -54,6 +54,7 @@ class Cell:
     solved_se: float
     per_solved: float | None  # mean samples per solved problem (domain-averaged)
     per_solved_se: float | None
+    per_domain: tuple[tuple[str, float], ...] = ()  # (domain, trial-mean samples per attempted)
 
 
 def read_study(source: Path | Sequence[Path] | Discovery) -> dict[str, dict[int, Cell]]:
@@ -61,20 +62,26 @@ def read_study(source: Path | Sequence[Path] | Discovery) -> dict[str, dict[int,
     study folders, see `analysis.results`: one result per sampler, K and seed)."""
     found = source if isinstance(source, Discovery) else discover(source, ("offline",))
     trials: dict[tuple[str, int], dict[int, tuple[float, float, float | None]]] = defaultdict(dict)
+    by_domain: dict[tuple[str, int], dict[str, list[float]]] = defaultdict(
+        lambda: defaultdict(list)
+    )
     for r in found.results:
         summary = r.job.summary
         if summary["experiment"] != "offline":
             continue  # a Discovery of other experiments too
         k, result = int(summary["num_train_problems"]), summary["samplers"][r.name]
         domains = result.get("domains") or {summary["domain"]: result}
+        row = r.name + features_suffix(r.job.features_group)
         samples = [d["mean_samples_per_attempted"] for d in domains.values()]
         solved = [100.0 * d["solve_rate"] for d in domains.values()]
         per_solved = [d["mean_samples_per_solved"] for d in domains.values()]
         mean_per_solved = (
             float(np.mean(per_solved)) if all(v is not None for v in per_solved) else None
         )
-        trials[(r.name, k)][r.seed] = (float(np.mean(samples)), float(np.mean(solved)),
+        trials[(row, k)][r.seed] = (float(np.mean(samples)), float(np.mean(solved)),
                                        mean_per_solved)  # fmt: skip
+        for domain, d in domains.items():
+            by_domain[(row, k)][domain].append(float(d["mean_samples_per_attempted"]))
     table: dict[str, dict[int, Cell]] = defaultdict(dict)
     for (sampler, k), by_seed in trials.items():
         rows = list(by_seed.values())
@@ -82,8 +89,11 @@ def read_study(source: Path | Sequence[Path] | Discovery) -> dict[str, dict[int,
         solved, solved_se = mean_se([r[1] for r in rows])
         per = [r[2] for r in rows if r[2] is not None]
         per_solved, per_solved_se = mean_se(per) if len(per) == len(rows) else (None, None)
+        per_domain = tuple(
+            (d, float(np.mean(v))) for d, v in sorted(by_domain[(sampler, k)].items())
+        )
         table[sampler][k] = Cell(len(rows), samples, samples_se, solved, solved_se, per_solved,
-                                 per_solved_se)  # fmt: skip
+                                 per_solved_se, per_domain)  # fmt: skip
     rank = {name: i for i, name in enumerate(ORDER)}
     return dict(sorted(table.items(), key=lambda item: (rank.get(item[0], len(rank)), item[0])))
 
@@ -135,6 +145,60 @@ def markdown(table: dict[str, dict[int, Cell]]) -> str:
     return "\n".join(lines)
 
 
+def ratio_markdown(table: dict[str, dict[int, Cell]]) -> str:
+    """Tables B.1-B.2 as ratios to uniform, ours beside the paper's (our domains and uniform
+    baseline differ from the paper's, so ratios are what compare)."""
+    ks = sorted({k for cells in table.values() for k in cells})
+    uniform = table.get("uniform", {})
+    head = " | ".join(f"K={k:,} (ours) | K={k:,} (paper)" for k in ks)
+    lines = [
+        "Samples per attempted problem as a ratio to uniform's at the same K (solved % in "
+        "parentheses); the paper's from its Tables B.1-B.2.",
+        "",
+        f"| sampler | {head} |",
+        "|---|" + "---|" * (2 * len(ks)),
+    ]
+    for sampler, cells in table.items():
+        parts = []
+        for k in ks:
+            c, u = cells.get(k), uniform.get(k)
+            parts.append("-" if c is None or u is None or u.samples == 0
+                         else f"{c.samples / u.samples:.2f}x ({c.solved:.0f}%)")  # fmt: skip
+            if sampler == "uniform":
+                parts.append(f"1.00x ({PAPER_UNIFORM[1]:.0f}%)")
+                continue
+            paper = PAPER.get(sampler, {}).get(k) if "@" not in sampler else None
+            parts.append("-" if paper is None
+                         else f"{paper[0] / PAPER_UNIFORM[0]:.2f}x ({paper[1]:.0f}%)")  # fmt: skip
+        lines.append(f"| {sampler} | {' | '.join(parts)} |")
+    return "\n".join(lines)
+
+
+def domain_markdown(table: dict[str, dict[int, Cell]]) -> str:
+    """Per domain: samples per attempted problem (trial mean), one cell per K in order."""
+    ks = sorted({k for cells in table.values() for k in cells})
+    domains = sorted(
+        {d for cells in table.values() for c in cells.values() for d, _ in c.per_domain}
+    )
+    lines = [
+        f"Per domain, samples per attempted problem (trial mean), K = {' / '.join(map(str, ks))}:",
+        "",
+        f"| sampler | {' | '.join(domains)} |",
+        "|---|" + "---:|" * len(domains),
+    ]
+    for sampler, cells in table.items():
+        parts = []
+        for domain in domains:
+            values = []
+            for k in ks:
+                c = cells.get(k)
+                v = dict(c.per_domain).get(domain) if c is not None else None
+                values.append("-" if v is None else f"{v:,.0f}")
+            parts.append(" / ".join(values))
+        lines.append(f"| {sampler} | {' | '.join(parts)} |")
+    return "\n".join(lines)
+
+
 def plot(table: dict[str, dict[int, Cell]], path: Path) -> None:
     """Samples per attempted problem against K (log x), one line per sampler, s.e. bands."""
     fig, ax = plt.subplots(figsize=(6.0, 4.0), dpi=150)
@@ -178,7 +242,7 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
         print(found.note(), file=sys.stderr)
     out = args.out or args.dirs[0]
     out.mkdir(parents=True, exist_ok=True)
-    text = markdown(table)
+    text = "\n\n".join((markdown(table), ratio_markdown(table), domain_markdown(table)))
     (out / "table.md").write_text(text + "\n")
     plot(table, out / "samples_vs_K.png")
     print(text)

@@ -35,6 +35,8 @@ from typing import Any
 
 import yaml
 
+from tamp_ll.analysis.methods import DEFAULT_FEATURES, features_suffix
+
 EXPERIMENTS = ("lifelong", "offline")
 # What a job's folder keeps: its identity and status, and what the aggregators read.
 SMALL_FILES = ("run.json", "summary.json", "cycles.jsonl", "forgetting.jsonl")
@@ -138,13 +140,24 @@ class Job:
         free = ("seed", *EXECUTION_KEYS, *LABEL_FREE_KEYS.get(self.experiment, ()))
         return _without(self.config, free)
 
+    @property
+    def features_group(self) -> str:
+        """The sampler feature group the job ran under (`operator`: the paper's, and jobs
+        from before the group existed)."""
+        group = (self.config or {}).get("features") or {}
+        return str(group.get("name", DEFAULT_FEATURES)) if isinstance(group, dict) else str(group)
+
     def results(self) -> list[Result]:
         """The labels this job fills: its method, or each evaluated sampler at its K."""
         if self.experiment == "lifelong":
             method = str(self.summary["method"])
             return [Result(method, method, self.seed, self)]
         k = int(self.summary["num_train_problems"])
-        return [Result(f"{name} K={k}", name, self.seed, self) for name in self.summary["samplers"]]
+        suffix = features_suffix(self.features_group)
+        return [
+            Result(f"{name}{suffix} K={k}", name, self.seed, self)
+            for name in self.summary["samplers"]
+        ]
 
     def folder_name(self) -> str:
         """`<label>_seed<S>_<job hash prefix>`: stable across machines, unique per job."""
@@ -152,7 +165,8 @@ class Job:
             label = str(self.summary["method"])
         else:
             domain, k = self.summary.get("domain", "domain"), self.summary["num_train_problems"]
-            label = f"offline_{domain}_k{k}"
+            group = "" if self.features_group == DEFAULT_FEATURES else f"_{self.features_group}"
+            label = f"offline_{domain}_k{k}{group}"
         slug = "".join(c if c.isalnum() or c in "-." else "_" for c in label.replace("/", "_"))
         return f"{slug}_seed{self.seed}_{(self.job_hash or 'nohash')[:8]}"
 

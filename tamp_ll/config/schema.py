@@ -97,13 +97,17 @@ class DiagnoseConfig:
     num_problems: int = 20  # evaluation problems planned (the offline evaluation's stream)
     candidates: int = 5  # extra proposals drawn and simulated per component and call
     max_calls: int = 3000  # sampler calls probed (later calls are planned unprobed)
+    # After each valid probed proposal of these controllers, this many base-sampler draws try
+    # the skeleton's next step (0: off); counted apart from planning, with their own generator.
+    next_step_probe_draws: int = 10
+    next_step_controllers: list[str] = field(default_factory=lambda: ["NavigateTo"])
 
 
 @dataclass
 class VerifyConfig:
     """`experiment=verify`: re-execute the solved plans of a run (docs/household.md)."""
 
-    run_dir: str | None = None  # a solve run's directory (it holds plans.jsonl)
+    run_dir: str | None = None  # a solve or lifelong run's directory (it holds plans.jsonl)
     drift_seconds: float = 2.0  # free simulation after the last step, for max_drift_m
 
 

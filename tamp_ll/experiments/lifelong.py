@@ -12,6 +12,13 @@ After every problem and every update the run's state is saved atomically under
 `workspace/` (stream position, counters, the bank with its optimizer states); the records
 of every problem are in `store/`. `resume=true` continues a run killed at any point.
 
+Every solved stream problem's plan is appended to `plans.jsonl` (experiment=verify's format,
+with the problem's stream index, domain config, seed, stream and cycle) when the problem is
+committed; a resume cuts it back to the committed `cumulative_solved` lines, so each plan is
+written exactly once. The held-out forgetting-eval problems are not written (like their
+metrics, they stay out of the stream's files). `domains.json` holds the resolved config of
+every domain of the stream, so verify rebuilds the worlds the plans were made in.
+
 With the competence weighting, the evidence of every problem is merged, in index order,
 into a ledger saved with the state (`state.json`, `extra.competence`); each chunk of
 problems is planned from the ledger at its start, and each update applies the weighting's
@@ -32,6 +39,7 @@ from typing import Any
 import numpy as np
 from omegaconf import DictConfig
 
+from tamp_ll.analysis.methods import DEFAULT_FEATURES, features_suffix
 from tamp_ll.config.loading import ConfigError, load_option
 from tamp_ll.core.io import atomic_path, outputs_line, write_json_atomic
 from tamp_ll.core.keys import controller_key
@@ -54,6 +62,7 @@ from tamp_ll.experiments.common import (
     summarize,
 )
 from tamp_ll.experiments.parallel import PlanRecipe, ProblemOutcome, plan_indices
+from tamp_ll.experiments.verify import DOMAINS_FILE, PLANS_FILE
 from tamp_ll.learning.aux_norm import config_key, load_or_estimate
 from tamp_ll.learning.dataset import ProblemStore, TransitionDataset
 from tamp_ll.learning.strategies import UpdateStrategy
@@ -65,7 +74,7 @@ from tamp_ll.samplers.competence import CompetenceWeighting, EvidenceLedger, out
 log = logging.getLogger(__name__)
 OUTPUTS = (  # the closing line's files
     "lifelong.png", "metrics.jsonl", "cycles.jsonl", "summary.json", "forgetting.md",
-    "metrics.csv",
+    "metrics.csv", PLANS_FILE, DOMAINS_FILE,
 )  # fmt: skip
 RESUMABLE = True
 STREAM = 3  # the lifelong stream's problem generators: problem_rngs(seed, index, STREAM)
@@ -202,6 +211,7 @@ class Workspace:
         self.metrics = run_dir / "metrics.jsonl"
         self.cycles = run_dir / "cycles.jsonl"
         self.forgetting = run_dir / "forgetting.jsonl"
+        self.plans = run_dir / PLANS_FILE  # one line per solved stream problem
 
     def load_state(self) -> StreamState:
         """The saved state (a fresh one for a new run)."""
@@ -224,6 +234,19 @@ class Workspace:
             fault_point(f"bank-written:{updates_done - 1}")
         return name
 
+    def record_domains(self, nodes: dict[str, dict[str, Any]]) -> None:
+        """Write domains.json once; a resume whose domain configs changed is refused."""
+        path = self.run_dir / DOMAINS_FILE
+        current = json.loads(json.dumps(nodes))
+        if path.exists():
+            if json.loads(path.read_text()) != current:
+                raise ConfigError(
+                    f"the domain configs differ from those in {path}: a resumed run plans "
+                    "in the worlds it started with (start a new run instead)"
+                )
+            return
+        write_json_atomic(path, current)
+
     def drop_old_banks(self, keep: str | None) -> None:
         """Delete bank files other than the committed one, and half-written ones."""
         for path in [*self.folder.glob("bank-*.pt"), *self.folder.glob(".bank-*.tmp")]:
@@ -236,6 +259,7 @@ class Workspace:
         _truncate_jsonl(self.metrics, state.problems_done)
         _truncate_jsonl(self.cycles, state.updates_done)
         _truncate_jsonl(self.forgetting, state.forgetting_done)
+        _truncate_jsonl(self.plans, state.cumulative_solved)
         self.drop_old_banks(state.bank_file)
 
 
@@ -295,6 +319,8 @@ def prepare(cfg: DictConfig, ctx: RunContext) -> Lifelong:
         if close is not None:
             close()
     positives = "positive" if cfg.lifelong.partial_plan_positives else "success"
+    workspace = Workspace(ctx.run_dir)
+    workspace.record_domains(nodes)
     return Lifelong(
         cfg,
         ctx,
@@ -303,7 +329,7 @@ def prepare(cfg: DictConfig, ctx: RunContext) -> Lifelong:
         controllers,
         specs,
         build_strategy(cfg),
-        Workspace(ctx.run_dir),
+        workspace,
         positives,
         competence,
     )
@@ -349,6 +375,7 @@ def recipe_for(
         max_other_records=int(life.max_other_records),
         weighting_state=weighting_state,
         torch_threads=run.cfg.torch_threads,
+        record_plans=True,  # the forgetting eval's recipe too: one cached build serves both
     )
 
 
@@ -443,6 +470,9 @@ def _plan_cycle(
         }
         _append_jsonl(workspace.metrics, record)
         fault_point(f"metrics:{outcome.index}")
+        if outcome.plan is not None:
+            _append_jsonl(workspace.plans, stream_plan(run, outcome.plan, cycle))
+            fault_point(f"plan:{outcome.index}")
         logger.log(record, step=outcome.index)
         state.problems_done = outcome.index + 1
         state.planning_s += outcome.record["timings"]["total_s"]
@@ -470,6 +500,18 @@ def _plan_cycle(
         state.cumulative_solved,
         state.cumulative_samples,
     )
+
+
+def stream_plan(run: Lifelong, entry: dict[str, Any], cycle: int) -> dict[str, Any]:
+    """A solved problem's plans.jsonl line: the plan, and where it sits in the stream (its
+    `index` is the stream index; (seed, stream, index) regenerate its task)."""
+    return {
+        **entry,
+        "domain_config": run.stream.domain_of(entry["index"]),
+        "seed": run.ctx.seed,
+        "stream": STREAM,
+        "cycle": cycle,
+    }
 
 
 def _update(
@@ -643,14 +685,16 @@ def write_outputs(run: Lifelong, state: StreamState) -> dict[str, Any]:
 
 
 def method_label(choices: dict[str, str]) -> str:
-    """`sampler+strategy` (uniform learns nothing: just `uniform`)."""
+    """`sampler+strategy` (uniform learns nothing: just `uniform`), with ` [scene]` under a
+    feature group other than the paper's."""
     sampler = choices.get("sampler", "sampler")
     weighting = choices.get("sampler/weighting")
     if weighting and weighting != "geometric":
         sampler = f"{sampler}@{weighting}"
     if sampler in ("uniform", "handcrafted"):
         return sampler
-    return f"{sampler}+{choices.get('strategy', 'strategy')}"
+    method = f"{sampler}+{choices.get('strategy', 'strategy')}"
+    return method + features_suffix(choices.get("features", DEFAULT_FEATURES))
 
 
 def forgetting_summary(lines: list[dict[str, Any]]) -> dict[str, Any]:

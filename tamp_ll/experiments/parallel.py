@@ -44,6 +44,7 @@ class PlanRecipe:
     include_failures: bool = True
     max_other_records: int | None = None
     record_sources: bool = False  # return which component drew each call (reference runs)
+    record_plans: bool = False  # return a solved plan's plans.jsonl entry (experiment=verify)
     weighting_state: dict[str, Any] | None = None  # a fitted mixture weighting's state
     torch_threads: int | None = 1
     token: str = field(default="", compare=False)
@@ -73,6 +74,7 @@ class ProblemOutcome:
     # (controller key, source, features, valid, in the solved plan) per sampler call
     sources: list[tuple[str, str, np.ndarray, bool, bool]] = field(default_factory=list)
     evidence: Evidence | None = None  # an outcome-learning weighting's evidence of the problem
+    plan: dict[str, Any] | None = None  # the solved plan's plans.jsonl entry (record_plans)
 
 
 @dataclass
@@ -150,6 +152,10 @@ def plan_one(
             problem=index,
         )
     outcome = ProblemOutcome(index, name, problem_record(index, name, result), transitions)
+    if recipe.record_plans and result.solved:
+        from tamp_ll.experiments.verify import plan_entry
+
+        outcome.plan = plan_entry(index, domain, task, result)
     competence = outcome_weighting(built.sampler)
     if competence is not None:
         outcome.evidence = competence.problem_evidence()

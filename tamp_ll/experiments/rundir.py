@@ -169,6 +169,7 @@ def claim(
             "config_hash": digest,
             "config": config,
             "pid": os.getpid(),
+            "python_hash_seed": os.environ.get("PYTHONHASHSEED"),  # skeletons depend on it
             "started": time.strftime("%Y-%m-%dT%H:%M:%S"),
         }
         claim_ = RunClaim(path, record["run_id"], False, fd, record)

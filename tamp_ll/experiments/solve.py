@@ -30,6 +30,7 @@ from tamp_ll.planning.sesame import SeSamEPlanner
 from tamp_ll.samplers.base import LearnedSampler
 
 log = logging.getLogger(__name__)
+SOLVE_STREAM = 0  # the problem stream of a solve run (lifelong streams number their own)
 OUTPUTS = ("metrics.jsonl", "plans.jsonl", "summary.json", "plan_*.png", "metrics.csv", "wandb")
 
 
@@ -84,8 +85,14 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
 
             def store_plan(index: int, task: Any, result: Any) -> None:
                 # experiment=verify re-executes these from their params.
-                if result.solved:
-                    plans.write(plan_entry(index, domain, task, result))
+                if result.solved:  # seed and stream: verify regenerates the task to compare
+                    plans.write(
+                        {
+                            **plan_entry(index, domain, task, result),
+                            "seed": ctx.seed,
+                            "stream": SOLVE_STREAM,
+                        }
+                    )
 
             _, images = plan_problems(
                 planner,
@@ -93,7 +100,7 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
                 sampler,
                 ctx.seed,
                 range(cfg.num_problems),
-                stream=0,
+                stream=SOLVE_STREAM,
                 writer=writer,
                 logger=logger,
                 render_dir=ctx.run_dir,

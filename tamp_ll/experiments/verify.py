@@ -1,16 +1,25 @@
 """`experiment=verify`: re-execute every solved plan of a run and measure what it left behind.
 
-A solve run writes `plans.jsonl` (one line per solved plan: the initial state, each step's
-operator, objects and params, and the atoms after each step). Verify rebuilds the run's
-domain from its `run.json` in a fresh process-local world, replays every plan from its stored
-params, and reports per plan whether every step re-executes to the same symbolic state
+Solve and lifelong runs write `plans.jsonl` (one line per solved plan: the initial state,
+each step's operator, objects and params, and the atoms after each step). A lifelong line
+also names where the problem sits in the stream: `index` (the stream index), `domain_config`
+(the `lifelong.domains` entry), `seed`, `stream` and `cycle`; the run's resolved domain
+configs are in its `domains.json`. Held-out forgetting-eval problems are not stored (they
+are in no metrics.jsonl either).
+
+Verify rebuilds each plan's domain (a solve run's from its `run.json`, a lifelong plan's from
+`domains.json`) in a fresh process-local world, replays every plan from its stored params,
+and reports per plan whether every step re-executes to the same symbolic state
 (`reexecuted`) and the largest displacement of any object over `verify.drift_seconds` of
-free simulation after the last step (`max_drift_m`). Domains without a physics simulator (the
-planar ones) drift 0 by construction, and the output says so.
+free simulation after the last step (`max_drift_m`). Where a plan names its seed and stream,
+the task is also regenerated from them and compared with the stored initial state
+(`task_regenerated`). Domains without a physics simulator (the planar ones) drift 0 by
+construction, and the output says so.
 
-    python -m tamp_ll.run experiment=verify verify.run_dir=<a solve run dir>
+    python -m tamp_ll.run experiment=verify verify.run_dir=<a solve or lifelong run dir>
 
-Writes verify.json and verify.md. Settings: VerifyConfig (config/schema.py).
+Writes verify.json (per plan, and per domain in `domains`) and verify.md. Settings:
+VerifyConfig (config/schema.py).
 """
 
 from __future__ import annotations
@@ -26,12 +35,15 @@ from omegaconf import DictConfig
 from tamp_ll.config.loading import ConfigError, build_domain
 from tamp_ll.core.interfaces import Domain
 from tamp_ll.core.io import outputs_line, write_json_atomic
+from tamp_ll.core.seeding import problem_rngs
 from tamp_ll.core.structs import Object, State, Task, Type
 from tamp_ll.experiments.common import RunContext, positive_float
 from tamp_ll.planning.sesame import PlanResult
 
 log = logging.getLogger(__name__)
 PLANS_FILE = "plans.jsonl"
+DOMAINS_FILE = "domains.json"  # a lifelong run's resolved domain configs, by config name
+SOLVE_DOMAIN = ""  # the domain key of a solve run's plans (its one domain, from run.json)
 NO_PHYSICS = "0 by construction: the domain has no physics simulation (planar)"
 
 
@@ -85,9 +97,22 @@ def has_physics(domain: Domain) -> bool:
     return callable(getattr(domain, "free_drift", None))
 
 
+def task_regenerated(domain: Domain, entry: dict[str, Any], init: State) -> bool | None:
+    """Whether (seed, stream, index) regenerate the stored initial state (None: not stored)."""
+    if "seed" not in entry or "stream" not in entry:
+        return None
+    task_rng, _ = problem_rngs(int(entry["seed"]), int(entry["index"]), int(entry["stream"]))
+    task = domain.sample_task(task_rng)
+    if sorted(o.name for o in task.init.objects) != sorted(o.name for o in init.objects):
+        return False
+    by_name = {o.name: o for o in task.init.objects}
+    return all(np.array_equal(task.init[by_name[o.name]], init[o]) for o in init.objects)
+
+
 def verify_plan(domain: Domain, entry: dict[str, Any], drift_seconds: float) -> dict[str, Any]:
     """Replay one stored plan: re-executed to the same atoms, and the drift after it."""
     state = initial_state(domain, entry)
+    regenerated = task_regenerated(domain, entry, state)
     by_name = {obj.name: obj for obj in state.objects}
     operators = {op.name: op for op in domain.operators}
     failed_step: int | None = None
@@ -111,6 +136,8 @@ def verify_plan(domain: Domain, entry: dict[str, Any], drift_seconds: float) -> 
         "failed_step": failed_step,
         "failure": reason,
         "max_drift_m": float(drift),
+        "physics": has_physics(domain),
+        "task_regenerated": regenerated,
     }
 
 
@@ -119,26 +146,51 @@ def read_plans(run_dir: Path) -> list[dict[str, Any]]:
     path = run_dir / PLANS_FILE
     if not path.exists():
         raise ConfigError(
-            f"verify.run_dir {run_dir} has no {PLANS_FILE} (experiment=solve writes it; runs "
-            "from before it did, and lifelong runs, store no plans)"
+            f"verify.run_dir {run_dir} has no {PLANS_FILE} (experiment=solve and "
+            "experiment=lifelong write it; runs from before they did store no plans)"
         )
     return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
 
 
-def verified_domain(run_dir: Path) -> Domain:
-    """The verified run's domain, built from its run.json."""
+def domain_key(entry: dict[str, Any]) -> str:
+    """Which of the run's domain configs a plan was planned in."""
+    return str(entry.get("domain_config", SOLVE_DOMAIN))
+
+
+def domain_nodes(run_dir: Path) -> dict[str, dict[str, Any]]:
+    """The run's resolved domain configs by key: a lifelong run's domains.json, or a solve
+    run's one domain from its run.json."""
     path = run_dir / "run.json"
     if not path.exists():
         raise ConfigError(f"verify.run_dir {run_dir} has no run.json: not a run directory")
-    node = json.loads(path.read_text())["config"]["domain"]
-    return build_domain(node)
+    record = json.loads(path.read_text())
+    if record.get("experiment") == "lifelong":
+        domains = run_dir / DOMAINS_FILE
+        if not domains.exists():
+            raise ConfigError(
+                f"lifelong run {run_dir} has no {DOMAINS_FILE} (runs from before plans were "
+                "stored cannot be verified)"
+            )
+        nodes: dict[str, dict[str, Any]] = json.loads(domains.read_text())
+        return nodes
+    return {SOLVE_DOMAIN: record["config"]["domain"]}
+
+
+def check_plans_have_domains(plans: list[dict[str, Any]], nodes: dict[str, Any]) -> None:
+    """Every plan's domain config is one of the run's (ConfigError otherwise)."""
+    for entry in plans:
+        if domain_key(entry) not in nodes:
+            raise ConfigError(
+                f"plan {entry['index']}: domain config '{domain_key(entry)}' is not in the "
+                f"run's {DOMAINS_FILE}"
+            )
 
 
 # ----- the experiment --------------------------------------------------------------------
 def _run_dir(cfg: DictConfig) -> Path:
     value = cfg.verify.run_dir if cfg.get("verify") is not None else None
     if not value:
-        raise ConfigError("experiment=verify needs verify.run_dir=<a solve run dir>")
+        raise ConfigError("experiment=verify needs verify.run_dir=<a solve or lifelong run dir>")
     path = Path(str(value))
     if not path.is_dir():
         raise ConfigError(f"verify.run_dir {path} is not a directory")
@@ -146,31 +198,83 @@ def _run_dir(cfg: DictConfig) -> Path:
 
 
 def validate(cfg: DictConfig) -> None:
-    """A run dir with run.json and plans.jsonl whose domain builds; a positive drift time."""
+    """A run dir with run.json and plans.jsonl whose domains build; a positive drift time."""
     run_dir = _run_dir(cfg)
     positive_float(cfg, "verify.drift_seconds")
-    read_plans(run_dir)
-    verified_domain(run_dir)
+    plans = read_plans(run_dir)
+    nodes = domain_nodes(run_dir)
+    check_plans_have_domains(plans, nodes)
+    for key in sorted({domain_key(entry) for entry in plans}):
+        _close(build_domain(nodes[key]))
 
 
-def table(results: list[dict[str, Any]], physics: bool) -> str:
-    """verify.md: a summary per domain, then one row per plan."""
-    lines = ["# Re-executed plans", ""]
-    if not physics:
-        lines += [f"Drift: {NO_PHYSICS}.", ""]
-    lines += ["| domain | plans | re-executed | max drift (mm) |", "|---|---:|---:|---:|"]
+def _close(domain: Domain) -> None:
+    close = getattr(domain, "close", None)
+    if callable(close):
+        close()
+
+
+def verify_plans(
+    plans: list[dict[str, Any]], nodes: dict[str, dict[str, Any]], drift_seconds: float
+) -> list[dict[str, Any]]:
+    """Every plan replayed in a fresh world of its own domain, in the stored order."""
+    results: dict[int, dict[str, Any]] = {}
+    for key in sorted({domain_key(entry) for entry in plans}):
+        domain = build_domain(nodes[key])  # one fresh world per domain config
+        for position, entry in enumerate(plans):
+            if domain_key(entry) == key:
+                results[position] = verify_plan(domain, entry, drift_seconds)
+        _close(domain)
+    return [results[position] for position in range(len(plans))]
+
+
+def per_domain(results: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Plans, re-executed plans, max drift and whether drift was simulated, per domain."""
+    out: dict[str, dict[str, Any]] = {}
     for name in sorted({r["domain"] for r in results}):
         rows = [r for r in results if r["domain"] == name]
-        done = sum(r["reexecuted"] for r in rows)
-        drift = max(r["max_drift_m"] for r in rows)
-        lines.append(f"| {name} | {len(rows)} | {done / len(rows):.0%} | {1e3 * drift:.2f} |")
-    lines += ["", "| index | domain | steps | re-executed | max drift (mm) | failure |"]
-    lines.append("|---:|---|---:|:---:|---:|---|")
+        physics = all(r["physics"] for r in rows)
+        out[name] = {
+            "num_plans": len(rows),
+            "num_reexecuted": sum(r["reexecuted"] for r in rows),
+            "reexecuted_rate": sum(r["reexecuted"] for r in rows) / len(rows),
+            "max_drift_m": max(r["max_drift_m"] for r in rows),
+            "drift": "simulated" if physics else NO_PHYSICS,
+        }
+    return out
+
+
+def drift_note(domains: dict[str, dict[str, Any]]) -> str:
+    """How drift was measured: simulated, 0 by construction, or which domains had which."""
+    kinds = {entry["drift"] for entry in domains.values()}
+    if len(kinds) <= 1:
+        return kinds.pop() if kinds else "simulated"
+    planar = ", ".join(n for n, e in domains.items() if e["drift"] == NO_PHYSICS)
+    return f"simulated; {planar}: {NO_PHYSICS}"
+
+
+def table(results: list[dict[str, Any]], domains: dict[str, dict[str, Any]]) -> str:
+    """verify.md: a summary per domain, then one row per plan."""
+    lines = ["# Re-executed plans", ""]
+    if any(entry["drift"] == NO_PHYSICS for entry in domains.values()):
+        lines += [f"Drift: {drift_note(domains)}.", ""]
+    lines += ["| domain | plans | re-executed | max drift (mm) |", "|---|---:|---:|---:|"]
+    for name, entry in domains.items():
+        lines.append(
+            f"| {name} | {entry['num_plans']} | {entry['reexecuted_rate']:.0%} | "
+            f"{1e3 * entry['max_drift_m']:.2f} |"
+        )
+    regenerated = {True: "yes", False: "no", None: "-"}
+    lines += [
+        "",
+        "| index | domain | steps | re-executed | max drift (mm) | task regenerated | failure |",
+        "|---:|---|---:|:---:|---:|:---:|---|",
+    ]
     for r in results:
         failure = "" if r["reexecuted"] else f"step {r['failed_step']}: {r['failure']}"
         lines.append(
             f"| {r['index']} | {r['domain']} | {r['steps']} | {'yes' if r['reexecuted'] else 'no'}"
-            f" | {1e3 * r['max_drift_m']:.2f} | {failure} |"
+            f" | {1e3 * r['max_drift_m']:.2f} | {regenerated[r['task_regenerated']]} | {failure} |"
         )
     return "\n".join(lines) + "\n"
 
@@ -178,33 +282,35 @@ def table(results: list[dict[str, Any]], physics: bool) -> str:
 def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
     """Replay every stored plan; write verify.json and verify.md into the run directory."""
     run_dir = _run_dir(cfg)
-    domain = verified_domain(run_dir)
+    plans = read_plans(run_dir)
+    nodes = domain_nodes(run_dir)
+    check_plans_have_domains(plans, nodes)
     seconds = float(cfg.verify.drift_seconds)
-    results = [verify_plan(domain, entry, seconds) for entry in read_plans(run_dir)]
-    physics = has_physics(domain)
+    results = verify_plans(plans, nodes, seconds)
+    domains = per_domain(results)
     drifts = [r["max_drift_m"] for r in results]
+    checked = [r["task_regenerated"] for r in results if r["task_regenerated"] is not None]
     summary = {
         "experiment": "verify",
         "run_dir": str(run_dir),
-        "domain": domain.name,
+        "domain": ", ".join(domains),
         "drift_seconds": seconds,
-        "drift": "simulated" if physics else NO_PHYSICS,
+        "drift": drift_note(domains),
         "num_plans": len(results),
         "num_reexecuted": sum(r["reexecuted"] for r in results),
+        "num_tasks_regenerated": sum(checked) if checked else None,
         "max_drift_m": max(drifts) if drifts else None,
+        "domains": domains,
         "plans": results,
         **ctx.identity,
     }
     write_json_atomic(ctx.run_dir / "verify.json", summary)
-    (ctx.run_dir / "verify.md").write_text(table(results, physics))
-    close = getattr(domain, "close", None)
-    if callable(close):
-        close()
+    (ctx.run_dir / "verify.md").write_text(table(results, domains))
     log.info(
         "verify: %d/%d plans re-executed, max drift %s",
         summary["num_reexecuted"],
         summary["num_plans"],
-        "0 (no physics)" if not physics else f"{1e3 * (summary['max_drift_m'] or 0.0):.2f} mm",
+        f"{1e3 * (summary['max_drift_m'] or 0.0):.2f} mm ({summary['drift']})",
     )
     log.info(outputs_line(ctx.run_dir, ["verify.json", "verify.md"]))
     return {k: v for k, v in summary.items() if k != "plans"}

@@ -52,3 +52,25 @@ def test_domain_average_per_trial_then_spread_across_trials(tmp_path):
     assert "| mixture | 3,000 ± 1,000 / 70.0 ± 10.0 | 1,904 / 94.3 | - | - |" in text
     offline_study.main([str(tmp_path)])
     assert (tmp_path / "table.md").exists() and (tmp_path / "samples_vs_K.png").exists()
+
+
+def test_ratio_and_per_domain_tables_from_hand_made_trials(tmp_path):
+    # K=50: uniform books 2000 / cups 4000 (3000), mixture 1000 / 2000 (1500): 0.50x.
+    write(
+        tmp_path / "0",
+        50,
+        0,
+        {
+            "uniform": {"books": (2000, 0.8, 900), "cups": (4000, 0.6, 1000)},
+            "mixture": {"books": (1000, 0.9, 800), "cups": (2000, 0.9, 700)},
+            "mixture@competence": {"books": (900, 0.9, 800), "cups": (2100, 0.9, 700)},
+        },
+    )
+    table = offline_study.read_study(tmp_path)
+    ratios = offline_study.ratio_markdown(table)
+    assert "| uniform | 1.00x (70%) | 1.00x (93%) |" in ratios
+    assert "| mixture | 0.50x (90%) | 0.62x (94%) |" in ratios  # the paper: 1,904 / 3,064
+    assert "| mixture@competence | 0.50x (90%) | - |" in ratios  # no paper row
+    domains = offline_study.domain_markdown(table)
+    assert "| sampler | books | cups |" in domains
+    assert "| mixture@competence | 900 | 2,100 |" in domains

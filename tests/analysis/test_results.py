@@ -201,6 +201,22 @@ def test_offline_jobs_may_split_the_samplers_but_not_the_protocol(tmp_path, caps
     assert "mixed configs under mixture K=50" in err and "offline.num_eval_problems" in err
 
 
+def test_feature_groups_are_separate_rows_never_mixed(tmp_path):
+    offline_job(tmp_path / "a" / "0", 50, 0, {"uniform": 3000, "mixture": 1000})
+    scene = offline_job(tmp_path / "b" / "0", 50, 0, {"mixture": 1400})
+    run = json.loads((scene / "run.json").read_text())
+    run["config"]["features"] = {"name": "scene"}
+    (scene / "run.json").write_text(json.dumps(run))
+    table = offline_study.read_study([tmp_path / "a", tmp_path / "b"])
+    assert {name: cells[50].samples for name, cells in table.items()} == {
+        "uniform": 3000.0, "mixture": 1000.0, "mixture [scene]": 1400.0,
+    }  # fmt: skip
+    found = results.discover([tmp_path / "a", tmp_path / "b"])
+    assert {r.label for r in found.results} == {"uniform K=50", "mixture K=50", "mixture [scene] K=50"}
+    names = {job.folder_name().rsplit("_", 2)[0] for job in found.jobs}
+    assert names == {"offline_suite_2d_k50", "offline_suite_2d_k50_scene"}
+
+
 def test_large_files_are_kept_gzipped_and_read_back(tmp_path, monkeypatch):
     monkeypatch.setattr(results, "GZIP_ABOVE_BYTES", 100)
     multirun = lifelong_multirun(tmp_path / "multirun")
@@ -279,3 +295,13 @@ def test_collect_refuses_a_missing_source_and_an_empty_one(tmp_path, capsys):
         err = capsys.readouterr().err
         assert exit_.value.code == 2 and err.count("\n") == 1 and message in err
     assert not (tmp_path / "study").exists()
+
+
+def test_lifelong_method_labels_name_the_weighting_and_a_non_default_feature_group():
+    from tamp_ll.experiments.lifelong import method_label
+
+    base = {"sampler": "mixture", "strategy": "replay", "sampler/weighting": "geometric"}
+    assert method_label({**base, "features": "operator"}) == "mixture+replay"
+    assert method_label({**base, "features": "scene"}) == "mixture+replay [scene]"
+    assert method_label({**base, "sampler/weighting": "competence"}) == "mixture@competence+replay"
+    assert method_label({"sampler": "uniform", "features": "scene"}) == "uniform"

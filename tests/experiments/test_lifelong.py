@@ -134,6 +134,23 @@ def test_outputs_of_a_tiny_stream(reference):
     assert summary["wall_time_s"] == summary["total_planning_s"] + summary["total_train_s"] > 0
     assert (reference / "lifelong.png").read_bytes()[:4] == b"\x89PNG"
     assert len(list((reference / "store").glob("problem-*.npz"))) == 8
+    plans = jsonl(reference / "plans.jsonl")  # experiment=verify replays these
+    assert [p["index"] for p in plans] == [r["index"] for r in metrics if r["solved"]]
+    assert len(plans) == summary["num_solved"] and plans
+    assert sorted(json.loads((reference / "domains.json").read_text())) == ["books", "boxes"]
+
+
+def test_verify_reexecutes_every_plan_of_the_stream(reference, tmp_path):
+    from tamp_ll.experiments import verify
+    from tamp_ll.experiments.common import RunContext
+
+    cfg = OmegaConf.create({"verify": {"run_dir": str(reference), "drift_seconds": 2.0}})
+    verify.validate(cfg)
+    verify.run(cfg, RunContext(tmp_path, "test", 0))
+    report = json.loads((tmp_path / "verify.json").read_text())
+    assert report["num_plans"] == len(jsonl(reference / "plans.jsonl"))
+    assert all(p["reexecuted"] and p["task_regenerated"] for p in report["plans"])
+    assert report["max_drift_m"] == 0.0 and report["drift"] == verify.NO_PHYSICS
 
 
 def test_two_workers_give_identical_metrics(reference, tmp_path):
@@ -142,6 +159,8 @@ def test_two_workers_give_identical_metrics(reference, tmp_path):
         jsonl(reference / "metrics.jsonl")
     )
     assert_same_banks(final_bank(tmp_path / "workers"), final_bank(reference))
+    plans = (tmp_path / "workers" / "plans.jsonl").read_bytes()
+    assert plans == (reference / "plans.jsonl").read_bytes()
 
 
 @pytest.mark.parametrize("point", ["planned:1", "trained:1", "bank-written:2", "cycle-logged:2"])
@@ -155,6 +174,7 @@ def test_killed_anywhere_and_resumed_equals_an_uninterrupted_run(point, referenc
     run(run_dir, "resume=true")
     assert stable(jsonl(run_dir / "metrics.jsonl")) == stable(jsonl(reference / "metrics.jsonl"))
     assert stable(jsonl(run_dir / "cycles.jsonl")) == stable(jsonl(reference / "cycles.jsonl"))
+    assert (run_dir / "plans.jsonl").read_bytes() == (reference / "plans.jsonl").read_bytes()
     assert_same_banks(final_bank(run_dir), final_bank(reference))
     assert not list((run_dir / "workspace").glob(".*tmp"))
 

@@ -1,6 +1,7 @@
 """The Hydra entry point end to end: outputs, determinism, loggers and bad overrides."""
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -116,3 +117,21 @@ def test_wandb_logger_writes_an_offline_run_into_the_run_dir(tmp_path):
     )
     runs = list((tmp_path / "wandb").glob("offline-run-*"))
     assert len(runs) == 1 and any(runs[0].rglob("*.wandb"))
+
+
+@pytest.mark.parametrize("user_seed, recorded", [(None, "0"), ("random", "0"), ("7", "7")])
+def test_a_run_pins_the_hash_seed_its_skeletons_depend_on(tmp_path, user_seed, recorded):
+    # pyperplan's hFF iterates sets of strings: without a fixed hash seed, the same seed could
+    # give other skeletons in another process. The run re-executes itself once, same pid.
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONHASHSEED"}
+    if user_seed is not None:
+        env["PYTHONHASHSEED"] = user_seed
+    cmd = [sys.executable, "-m", "tamp_ll.run", "progress=false", "experiment=solve",
+           "domain=books", "num_problems=1", "planner.max_samples_total=200",
+           f"hydra.run.dir={tmp_path}"]  # fmt: skip
+    proc = subprocess.Popen(cmd, cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0, err.decode()[-2000:]
+    run = json.loads((tmp_path / "run.json").read_text())
+    assert run["python_hash_seed"] == recorded
+    assert run["pid"] == proc.pid

@@ -250,6 +250,7 @@ def test_diagnose_probes_every_component_of_the_trained_mixture(offline, tmp_pat
         f"diagnose.bank_checkpoint={offline[0] / 'bank.pt'}",
         "diagnose.num_problems=3",
         "diagnose.candidates=4",
+        "diagnose.next_step_controllers=[Fill]",
         f"hydra.run.dir={run_dir}",
     )
     result = json.loads((run_dir / "diagnostics.json").read_text())
@@ -266,6 +267,35 @@ def test_diagnose_probes_every_component_of_the_trained_mixture(offline, tmp_pat
     table = (run_dir / "diagnostics.md").read_text().splitlines()
     assert table[2].startswith(f"| Fill | {fill['calls']} |")
     assert f"outputs in {run_dir}: diagnostics.md, diagnostics.json" in log
+    # Usefulness: planning's states at Fill (each solved problem finishes at least 2) and
+    # the next step after valid Fill(s0) proposals, probed with 10 uniform draws each.
+    dead = fill["dead_end"]
+    assert dead["states"] >= 2 * 3 and dead["unfinished"] == 0
+    assert dead["rate"] == dead["dead_ends"] / dead["states"]
+    assert table[2].endswith(
+        f"({dead['dead_ends']} / {dead['states']}) | {dead['dead_end_calls'] / dead['calls']:.0%} |"
+    )
+    assert result["features"] == "operator" and result["next_step_controllers"] == ["Fill"]
+    assert sum(fill["next_step_probed"].values()) > 0
+    assert 0 < result["next_step_probe_samples"] <= 10 * sum(fill["next_step_probed"].values())
+    # Without the probe planning spends exactly the same samples on every problem.
+    off_dir = tmp_path / "diagnose_off"
+    run_in_process(
+        tmp_path,
+        "experiment=diagnose",
+        "domain=toy",
+        f"diagnose.bank_checkpoint={offline[0] / 'bank.pt'}",
+        "diagnose.num_problems=3",
+        "diagnose.candidates=4",
+        "diagnose.next_step_probe_draws=0",
+        f"hydra.run.dir={off_dir}",
+    )
+    off = json.loads((off_dir / "diagnostics.json").read_text())
+    assert off["num_samples"] == result["num_samples"] and len(off["num_samples"]) == 3
+    assert off["controllers"]["Fill"]["dead_end"] == dead
+    assert (
+        off["next_step_probe_samples"] == 0 and off["controllers"]["Fill"]["next_step_probed"] == {}
+    )
 
 
 def test_forgetting_evaluation_replans_held_out_problems_of_every_domain_seen(tmp_path, capsys):

@@ -23,8 +23,7 @@ from tamp_ll.domains.household.catalog import (
     ROBOT,
     spec_of,
 )
-from tamp_ll.domains.household.physics import ROBOT_RADIUS
-from tamp_ll.domains.household.world import (
+from tamp_ll.domains.household.kinematics import (
     REACHABLE_DISTANCE,
     entity_vector,
     hand_home,
@@ -32,6 +31,7 @@ from tamp_ll.domains.household.world import (
     upright_box,
     yaw_of,
 )
+from tamp_ll.domains.household.physics import ROBOT_RADIUS
 
 PLACEMENT_TRIES = 60  # poses tried for one body before the layout is abandoned
 WALL_GAP = 0.01  # furniture stands this far from the wall

@@ -196,7 +196,7 @@ def test_fridges_and_file_cabinets_keep_their_doors_off_the_side_walls():
             obj = next(o for o in task.init.objects if o.name == cabinet)
             opened = task.init[obj].copy()
             opened[OPEN_IDX] = 1.0
-            assert not domain._panel_collides(task.init, obj, opened), (name, index)
+            assert not domain.simulator.panel_collides(task.init, obj, opened), (name, index)
         domain.close()
 
 

@@ -172,6 +172,20 @@ def test_handcrafted_navigate_stops_its_tries_at_the_cap(domain):
     assert capped_tries == 4
 
 
+def test_the_composed_domain_keeps_the_domain_interface(domain):
+    # The simulator part must not shadow Domain.controllers (the operators' controllers).
+    names = [c.name for c in domain.controllers]
+    assert names == [
+        "NavigateTo", "Grasp", "PlaceOnTop", "PlaceInside", "PlaceUnder", "PlaceNextTo",
+        "Open", "Close", "Lock", "Clean",
+    ]  # fmt: skip
+    assert domain.settle_steps == 240 and domain.physics is domain.simulator.physics
+    state, objs = scene()
+    op = OPS["NavigateTo"].ground((objs["crate"],))
+    assert domain.step(state, op, np.array([0.0, 0.0])) is None
+    assert domain.last_failure == "navigate: zero offset"
+
+
 def test_pickled_domain_plans_the_same():
     domain = family("boxing_books_up_for_storage")
     task = domain.sample_task(np.random.default_rng([0, 0, 2, 0]))
@@ -180,7 +194,7 @@ def test_pickled_domain_plans_the_same():
         task, HandcraftedSampler(domain), np.random.default_rng(5)
     )
     copy = pickle.loads(pickle.dumps(domain))
-    assert copy._physics is None  # a fresh client connects on first use
+    assert copy.simulator._physics is None  # a fresh client connects on first use
     second = SeSamEPlanner(copy, config).solve(
         task, HandcraftedSampler(copy), np.random.default_rng(5)
     )
