@@ -31,6 +31,10 @@ PlanStep = tuple[GroundOperator, np.ndarray, State]
 # with "<group>:", so a model's recorded feature names say which group it reads.
 DEFAULT_FEATURE_GROUP = "operator"
 FEATURE_GROUP_SEPARATOR = ":"
+# Draws one sampler call may reject before it gives up and returns its last draw: the
+# hand-crafted household NavigateTo sampler and the learned samplers' proposal pre-check
+# (`Domain.proposal_rejected`); every draw is a sample charged to the budget B.
+PROPOSAL_TRIES = 50
 
 
 def feature_group_of(feature_names: Sequence[str]) -> str:
@@ -118,6 +122,17 @@ class Domain(ABC):
     ) -> np.ndarray:
         """`aux_signals` of each row of params (n, d) -> (n, D); domains may vectorize it."""
         return np.stack([self.aux_signals(state, ground_op, p) for p in params])
+
+    def proposal_rejected(
+        self, state: State, ground_op: GroundOperator, params: np.ndarray
+    ) -> bool:
+        """True when params fail the domain's cheap test before simulation (never by default).
+
+        The household domain rejects NavigateTo base poses that collide, the test its
+        hand-crafted sampler applies; learned samplers apply it to their proposals with
+        `sampler.proposal_precheck` (samplers/base.py: `LearnedSampler.prechecked`).
+        """
+        return False
 
     def render(
         self, state: State, path: str | Path, plan: Sequence[PlanStep] | None = None

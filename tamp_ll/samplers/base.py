@@ -9,12 +9,19 @@ train the union of what their methods need and hand each method the bank with `a
 from __future__ import annotations
 
 import time
+from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
-from tamp_ll.core.interfaces import CostedSampler, Domain, Sampler
+from tamp_ll.core.interfaces import (
+    DEFAULT_FEATURE_GROUP,
+    PROPOSAL_TRIES,
+    CostedSampler,
+    Domain,
+    Sampler,
+)
 from tamp_ll.core.structs import GroundOperator, State
 from tamp_ll.models.bank import CheckpointError, ModelBank, ModelSpec
 from tamp_ll.samplers.handcrafted import HandcraftedDomain, HandcraftedSampler
@@ -23,6 +30,7 @@ from tamp_ll.samplers.uniform import UniformSampler
 BASE_SAMPLERS = ("auto", "uniform", "handcrafted")
 TRAINING_SCOPES = ("domain", "all")
 FEATURE_CACHE = "sampler_features"  # State.cache entry: (id(domain), objects) -> features
+PRECHECK_AUTO = "auto"  # sampler.proposal_precheck: on under features=scene, off under operator
 
 
 def make_base_sampler(domain: Domain, name: str = "auto") -> Sampler:
@@ -40,6 +48,18 @@ def make_base_sampler(domain: Domain, name: str = "auto") -> Sampler:
 def required_models(sampler: Sampler) -> tuple[ModelSpec, ...]:
     """The bank tables a sampler draws from (none for uniform or hand-crafted samplers)."""
     return sampler.required_models() if isinstance(sampler, LearnedSampler) else ()
+
+
+def precheck_enabled(value: Any, domain: Domain) -> bool:
+    """`sampler.proposal_precheck`: true, false, or auto (on for a `features` group other than
+    the paper's `operator`, that is `scene`)."""
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, str) and value.lower() in ("true", "false"):  # a quoted bool
+        return value.lower() == "true"
+    if value == PRECHECK_AUTO:
+        return domain.feature_group.split("[", 1)[0] != DEFAULT_FEATURE_GROUP
+    raise ValueError(f"sampler.proposal_precheck must be auto, true or false, got {value!r}")
 
 
 CandidateRequest = tuple[str, str, Any]  # (table, key, model)
@@ -156,7 +176,8 @@ class CandidateCache:
 
 
 class LearnedSampler(CostedSampler):
-    """Base of the methods that draw from a bank: checkpoint loading, fallback, cache."""
+    """Base of the methods that draw from a bank: checkpoint loading, fallback, cache and the
+    proposal pre-check (`prechecked`)."""
 
     training_scope = "domain"
 
@@ -168,9 +189,14 @@ class LearnedSampler(CostedSampler):
         base_sampler: str = "auto",
         candidate_batch_size: int | None = None,
         training_scope: str | None = None,
+        proposal_precheck: bool | str = PRECHECK_AUTO,
     ) -> None:
         self.domain = domain
         self.base = make_base_sampler(domain, base_sampler)
+        self.proposal_precheck = precheck_enabled(proposal_precheck, domain)
+        # Per controller: learned draws the pre-check saw, and those it rejected (whole run).
+        self.precheck_draws: Counter[str] = Counter()
+        self.precheck_rejections: Counter[str] = Counter()
         if training_scope is not None:
             if training_scope not in TRAINING_SCOPES:
                 raise ValueError(
@@ -254,11 +280,47 @@ class LearnedSampler(CostedSampler):
         """A draw of the base sampler (its internal tries counted, at most `max_cost`)."""
         return self.base.sample_with_cost(state, ground_op, rng, max_cost)
 
+    def prechecked(
+        self,
+        state: State,
+        ground_op: GroundOperator,
+        params: np.ndarray,
+        redraw: Callable[[], np.ndarray],
+        max_cost: int | None = None,
+    ) -> tuple[np.ndarray, int]:
+        """(params, draws): a learned proposal redrawn while the domain rejects it.
+
+        With `proposal_precheck` on, each draw is tested (clipped, as the planner will
+        simulate it) with `Domain.proposal_rejected`; a rejected one is replaced by
+        `redraw()`, up to PROPOSAL_TRIES draws and `max_cost`. Every draw is a sample, as the
+        hand-crafted sampler's tries are; the last draw is returned when none passes.
+        Rejected draws leave no trace beyond the cost: the planner sees one call.
+        """
+        if not self.proposal_precheck:
+            return params, 1
+        limit = PROPOSAL_TRIES if max_cost is None else max(1, min(PROPOSAL_TRIES, max_cost))
+        name = ground_op.controller.name
+        for tries in range(1, limit + 1):
+            self.precheck_draws[name] += 1
+            clipped = ground_op.controller.clip(params)
+            if not self.domain.proposal_rejected(state, ground_op, clipped):
+                return params, tries
+            self.precheck_rejections[name] += 1
+            if tries < limit:
+                params = redraw()
+        return params, limit
+
     def describe(self) -> dict[str, Any]:
-        """Method, models and base sampler, for logs."""
+        """Method, models, base sampler and the pre-check (with this process's counts), for
+        logs and `experiment=solve`'s summary."""
         models = sorted(f"{k}:{key}" for k, key, _ in self.bank.models()) if self.bank else []
-        return {
+        described: dict[str, Any] = {
             "type": type(self).__name__,
             "base": type(self.base).__name__,
             "models": models,
+            "proposal_precheck": self.proposal_precheck,
         }
+        if self.proposal_precheck:
+            described["precheck_draws"] = dict(sorted(self.precheck_draws.items()))
+            described["precheck_rejections"] = dict(sorted(self.precheck_rejections.items()))
+        return described

@@ -1,7 +1,8 @@
 """Single-model sampler methods: specialized or generic diffusion, and the NSRT baseline.
 
 Each falls back on the base sampler (uniform in 2D) until its model exists, then draws only
-from it, as in the paper's non-mixture baselines.
+from it, as in the paper's non-mixture baselines; with `proposal_precheck` a proposal the
+domain rejects is redrawn from the same model (`LearnedSampler.prechecked`).
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from tamp_ll.core.interfaces import Domain
 from tamp_ll.core.keys import generic_key, specialized_key
 from tamp_ll.core.structs import GroundOperator, State
 from tamp_ll.models.bank import NSRT, POOLINGS, ModelBank, ModelSpec
-from tamp_ll.samplers.base import LearnedSampler
+from tamp_ll.samplers.base import PRECHECK_AUTO, LearnedSampler
 
 NSRT_SOURCE = "nsrt"
 
@@ -29,12 +30,19 @@ class DiffusionSampler(LearnedSampler):
         base_sampler: str = "auto",
         candidate_batch_size: int | None = None,
         training_scope: str | None = None,
+        proposal_precheck: bool | str = PRECHECK_AUTO,
     ) -> None:
         if pooling not in POOLINGS:
             raise ValueError(f"unknown pooling '{pooling}' (choose from: {', '.join(POOLINGS)})")
         self.spec = ModelSpec(pooling)
         super().__init__(
-            domain, checkpoint, bank, base_sampler, candidate_batch_size, training_scope
+            domain,
+            checkpoint,
+            bank,
+            base_sampler,
+            candidate_batch_size,
+            training_scope,
+            proposal_precheck,
         )
 
     def required_models(self) -> tuple[ModelSpec, ...]:
@@ -54,15 +62,20 @@ class DiffusionSampler(LearnedSampler):
         rng: np.random.Generator,
         max_cost: int | None = None,
     ) -> tuple[np.ndarray, str, int]:
-        """A cached candidate of the operator's model, or a base draw while it has none."""
+        """A cached candidate of the operator's model (pre-checked), or a base draw while it
+        has none."""
         bank = self.require_bank()
-        key = self.model_key(ground_op)
-        model = bank.get(self.spec.kind, key)
+        kind, key = self.spec.kind, self.model_key(ground_op)
+        model = bank.get(kind, key)
         if model is None:
             return self.base_draw(state, ground_op, rng, max_cost)
         x = self.domain.features(state, ground_op.objects)
-        params, _ = self.cache.draw(self.spec.kind, key, model, x, rng)
-        return params, self.spec.pooling, 1
+
+        def redraw() -> np.ndarray:
+            return self.cache.draw(kind, key, model, x, rng)[0]
+
+        params, cost = self.prechecked(state, ground_op, redraw(), redraw, max_cost)
+        return params, self.spec.pooling, cost
 
 
 class NSRTSampler(LearnedSampler):
@@ -79,10 +92,16 @@ class NSRTSampler(LearnedSampler):
         rng: np.random.Generator,
         max_cost: int | None = None,
     ) -> tuple[np.ndarray, str, int]:
-        """An accepted proposal of the operator's model, or a base draw while it has none."""
+        """An accepted proposal of the operator's model (pre-checked), or a base draw while
+        it has none."""
         bank = self.require_bank()
         model = bank.get(NSRT.kind, specialized_key(self.domain, ground_op))
         if model is None:
             return self.base_draw(state, ground_op, rng, max_cost)
         x = self.domain.features(state, ground_op.objects)
-        return model.sample(x, rng)[0], NSRT_SOURCE, 1
+
+        def redraw() -> np.ndarray:
+            return model.sample(x, rng)[0]
+
+        params, cost = self.prechecked(state, ground_op, redraw(), redraw, max_cost)
+        return params, NSRT_SOURCE, cost

@@ -14,7 +14,7 @@ from tamp_ll.core.interfaces import Domain, SampleOutcome
 from tamp_ll.core.keys import controller_key, generic_key, specialized_key
 from tamp_ll.core.structs import GroundOperator, State
 from tamp_ll.models.bank import GENERIC, SPECIALIZED, CheckpointError, ModelBank, ModelSpec
-from tamp_ll.samplers.base import LearnedSampler
+from tamp_ll.samplers.base import PRECHECK_AUTO, LearnedSampler, Scorer
 from tamp_ll.samplers.competence import entry_key, outcome_weighting
 from tamp_ll.samplers.weighting import (
     MIXTURE_EPS,
@@ -64,10 +64,11 @@ class MixtureSampler(LearnedSampler):
 
     Per call each trained learned component proposes one candidate; the weighting turns the
     candidates into weights (the base sampler always a component) and the chosen
-    component's candidate is returned (the base draws a fresh sample). With no specialized
-    model for the operator's types the weights are fixed: 0.5 generic, 0.5 base. A weighting
-    that learns from the planner's outcomes (competence) decides every call itself, and
-    the planner's outcomes are forwarded to it (`observe`, `observe_plan`).
+    component's candidate is returned (the base draws a fresh sample); with
+    `proposal_precheck`, redrawn from that component while the domain rejects it. With no
+    specialized model for the operator's types the weights are fixed: 0.5 generic, 0.5 base. A
+    weighting that learns from the planner's outcomes (competence) decides every call itself,
+    and the planner's outcomes are forwarded to it (`observe`, `observe_plan`).
     """
 
     def __init__(
@@ -80,6 +81,7 @@ class MixtureSampler(LearnedSampler):
         candidate_batch_size: int | None = None,
         training_scope: str | None = None,
         reuse_unchosen: bool = False,
+        proposal_precheck: bool | str = PRECHECK_AUTO,
     ) -> None:
         self.weighting = weighting if weighting is not None else GeometricWeighting()
         # The paper's mixture discards the components' candidates it did not choose. With
@@ -94,7 +96,13 @@ class MixtureSampler(LearnedSampler):
         # id(ground op) -> what serves it (tables, models, norm); cleared per problem.
         self._plans: dict[int, _OperatorPlan] = {}
         super().__init__(
-            domain, checkpoint, bank, base_sampler, candidate_batch_size, training_scope
+            domain,
+            checkpoint,
+            bank,
+            base_sampler,
+            candidate_batch_size,
+            training_scope,
+            proposal_precheck,
         )
 
     def required_models(self) -> tuple[ModelSpec, ...]:
@@ -137,8 +145,7 @@ class MixtureSampler(LearnedSampler):
             generic = plan.models[GENERIC.pooling]
             if generic is not None and rng.random() < UNKNOWN_TYPE_GENERIC_WEIGHT:
                 self.last_weights = {GENERIC.pooling: UNKNOWN_TYPE_GENERIC_WEIGHT, base: 0.5}
-                kind, key = plan.keys[GENERIC.pooling]
-                return self.cache.draw(kind, key, generic, x, rng)[0], GENERIC.pooling, 1
+                return self._checked(plan, GENERIC.pooling, state, ground_op, x, rng, max_cost)
             self.last_weights = (
                 {GENERIC.pooling: 0.5, base: 0.5} if generic is not None else {base: 1.0}
             )
@@ -179,7 +186,34 @@ class MixtureSampler(LearnedSampler):
         position = plan.names.index(choice) - 1
         if self.reuse_unchosen:
             self.cache.consume(*plan.keys[choice], x)
-        return drawn[position][0], choice, 1
+        return self._checked(
+            plan, choice, state, ground_op, x, rng, max_cost, drawn[position][0], scorer
+        )
+
+    def _checked(
+        self,
+        plan: _OperatorPlan,
+        choice: str,
+        state: State,
+        ground_op: GroundOperator,
+        x: np.ndarray,
+        rng: np.random.Generator,
+        max_cost: int | None,
+        params: np.ndarray | None = None,
+        scorer: Scorer | None = None,
+    ) -> tuple[np.ndarray, str, int]:
+        """The chosen learned component's proposal (`params`, else its next candidate),
+        pre-checked: a rejected one is redrawn from the same component (`prechecked`)."""
+        kind, key = plan.keys[choice]
+        request = [(kind, key, plan.models[choice])]
+
+        def redraw() -> np.ndarray:
+            # The scorer keeps refilled batches scored, as the weighting's own draws are.
+            return self.cache.draw_each(request, x, rng, scorer)[0][0]
+
+        first = redraw() if params is None else params
+        checked, cost = self.prechecked(state, ground_op, first, redraw, max_cost)
+        return checked, choice, cost
 
     def _competence_draw(
         self,
@@ -194,12 +228,14 @@ class MixtureSampler(LearnedSampler):
         """The competence weighting's choice; only the chosen component draws a candidate,
         unless the geometric weights of every candidate are combined in."""
         names, geometric, drawn = plan.names, None, None
+        scorer: Scorer | None = None
         if competence.combine_geometric and plan.requests and plan.norm is not None:
             domain, norm = self.domain, plan.norm
 
-            def scorer(params: np.ndarray, predicted: np.ndarray) -> np.ndarray | None:
+            def geometric_errors(params: np.ndarray, predicted: np.ndarray) -> np.ndarray:
                 return competence.batch_errors(domain, state, ground_op, params, predicted, norm)
 
+            scorer = geometric_errors
             drawn = self.cache.draw_each(plan.requests, x, rng, scorer, not self.reuse_unchosen)
             inverse = [plan.base_inverse] + [1.0 / (e + MIXTURE_EPS) for _, _, e in drawn]
             geometric = [v / sum(inverse) for v in inverse]
@@ -210,11 +246,12 @@ class MixtureSampler(LearnedSampler):
             return self.base_draw(state, ground_op, rng, max_cost)
         position = names.index(choice) - 1
         if drawn is None:
-            kind, key, model = plan.requests[position]
-            return self.cache.draw(kind, key, model, x, rng)[0], choice, 1
+            return self._checked(plan, choice, state, ground_op, x, rng, max_cost)
         if self.reuse_unchosen:
             self.cache.consume(*plan.keys[choice], x)
-        return drawn[position][0], choice, 1
+        return self._checked(
+            plan, choice, state, ground_op, x, rng, max_cost, drawn[position][0], scorer
+        )
 
     def observe(self, outcome: SampleOutcome) -> None:
         """Pass a counted call's outcome to an outcome-learning weighting (competence)."""

@@ -212,7 +212,11 @@ def test_feature_groups_are_separate_rows_never_mixed(tmp_path):
         "uniform": 3000.0, "mixture": 1000.0, "mixture [scene]": 1400.0,
     }  # fmt: skip
     found = results.discover([tmp_path / "a", tmp_path / "b"])
-    assert {r.label for r in found.results} == {"uniform K=50", "mixture K=50", "mixture [scene] K=50"}
+    assert {r.label for r in found.results} == {
+        "uniform K=50",
+        "mixture K=50",
+        "mixture [scene] K=50",
+    }
     names = {job.folder_name().rsplit("_", 2)[0] for job in found.jobs}
     assert names == {"offline_suite_2d_k50", "offline_suite_2d_k50_scene"}
 

@@ -8,3 +8,4 @@ base_sampler: auto           # auto (hand-crafted where the domain has one, else
 candidate_batch_size: null   # null: model.candidate_batch_size of the bank
 training_scope: all          # offline study: generic models see every domain's data
 reuse_unchosen: false      # true: unchosen candidates wait for the next call (fewer reverse passes)
+proposal_precheck: auto      # auto (on for features=scene, off for operator) | true | false: redraw learned proposals the domain rejects (household NavigateTo base collisions), each draw charged to B

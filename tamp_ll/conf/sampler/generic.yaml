@@ -6,3 +6,4 @@ checkpoint: null
 base_sampler: auto           # auto (hand-crafted where the domain has one, else uniform) | uniform | handcrafted
 candidate_batch_size: null   # null: model.candidate_batch_size of the bank
 training_scope: domain       # offline study: trained on the evaluated domain's data
+proposal_precheck: auto      # auto (on for features=scene, off for operator) | true | false: redraw learned proposals the domain rejects (household NavigateTo base collisions), each draw charged to B

@@ -4,3 +4,4 @@ _target_: tamp_ll.samplers.learned.NSRTSampler
 checkpoint: null
 base_sampler: auto
 training_scope: domain
+proposal_precheck: auto      # auto (on for features=scene, off for operator) | true | false: redraw learned proposals the domain rejects (household NavigateTo base collisions), each draw charged to B

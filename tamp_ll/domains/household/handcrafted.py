@@ -13,6 +13,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from tamp_ll.core.interfaces import PROPOSAL_TRIES
 from tamp_ll.core.structs import GroundOperator, Object, State
 from tamp_ll.domains.household import bodies
 from tamp_ll.domains.household import geometry as geo
@@ -28,7 +29,6 @@ from tamp_ll.domains.household.symbolic import (
 )
 
 NAV_DISTANCE = (0.15, 2.0)  # NavigateTo: distance and angle around the target
-NAV_TRIES = 50  # NavigateTo: base-collision rejections before giving up
 DROP_HEIGHT = 0.005  # placements release the object this far above the face
 # (state, x, y, yaw) -> the base there collides (HouseholdControllers.base_collides)
 BaseCollides = Callable[[State, float, float, float], bool]
@@ -45,7 +45,7 @@ def handcrafted_draw(
     name = ground_op.controller.name
     objs = ground_op.objects
     if name == NAVIGATE.name:
-        limit = NAV_TRIES if max_tries is None else max(1, min(NAV_TRIES, max_tries))
+        limit = PROPOSAL_TRIES if max_tries is None else max(1, min(PROPOSAL_TRIES, max_tries))
         return _draw_navigate(state, objs[0], rng, limit, base_collides)
     if name == GRASP.name:
         low, high = GRASP.low_array, GRASP.high_array
@@ -75,7 +75,8 @@ def _draw_navigate(
 def navigate_rejected(
     state: State, obj: Object, params: np.ndarray, base_collides: BaseCollides
 ) -> bool:
-    """The hand-crafted NavigateTo rejection test: the base at the params' pose collides."""
+    """The NavigateTo rejection test: the base at the params' pose collides (hand-crafted
+    draws, and learned proposals under `sampler.proposal_precheck`)."""
     return base_collides(state, *nav_base(state, obj, params))
 
 

@@ -153,6 +153,16 @@ class HouseholdDomain(Domain):
         """The base at (x, y, yaw) penetrates a body (the hand-crafted rejection test)."""
         return self.simulator.base_collides(state, x, y, yaw)
 
+    def proposal_rejected(
+        self, state: State, ground_op: GroundOperator, params: np.ndarray
+    ) -> bool:
+        """A NavigateTo whose base collides at the params' pose (the hand-crafted test)."""
+        if ground_op.controller.name != symbolic.NAVIGATE.name:
+            return False
+        return handcrafted.navigate_rejected(
+            state, ground_op.objects[0], np.asarray(params, dtype=float), self.base_collides
+        )
+
     def free_drift(self, state: State, seconds: float) -> float:
         """Largest displacement (m) of any object not held over `seconds` of free simulation
         from `state` (the hand parked): a state at rest drifts a fraction of a millimetre."""
