@@ -74,6 +74,8 @@ class MethodCurves:
     samples: np.ndarray
     solved: np.ndarray
     order: tuple[str, ...]  # the first seed's domain order
+    gradient_steps: tuple[int, ...] = ()  # per seed, over all updates (cycles.jsonl)
+    training_s: tuple[float, ...] = ()  # per seed, the fits' wall time (cycles.jsonl)
 
     @property
     def mean_x(self) -> np.ndarray:
@@ -117,21 +119,31 @@ def read_runs(
     """Every finished lifelong run under `source` (multirun dirs or study folders, see
     `analysis.results`; of `seeds`, if given), grouped by method."""
     groups: dict[str, list[tuple[int, list[dict[str, Any]], list[str]]]] = defaultdict(list)
+    training: dict[tuple[str, int], tuple[int, float]] = {}
     for folder, summary in _summaries(source, seeds):
         records = read_jsonl(folder / "metrics.jsonl")
         groups[summary["method"]].append((summary["seed"], records, summary["domain_order"]))
+        if (folder / "cycles.jsonl").exists() or (folder / "cycles.jsonl.gz").exists():
+            cycles = read_jsonl(folder / "cycles.jsonl")
+            steps = sum(int(c.get("gradient_steps", 0)) for c in cycles)
+            seconds = sum(float(m.get("seconds", 0.0)) for c in cycles for m in c.get("models", []))
+            training[(summary["method"], int(summary["seed"]))] = (steps, seconds)
     curves = {}
     for method, runs in sorted(groups.items()):
         lengths = {len(r) for _, r, _ in runs}
         if len(lengths) != 1:
             raise ValueError(f"{method}: runs of different lengths {sorted(lengths)}")
         runs.sort(key=lambda run: run[0])
+        fits = [training.get((method, seed)) for seed, _, _ in runs]
+        known = all(f is not None for f in fits)
         curves[method] = MethodCurves(
             method,
             tuple(seed for seed, _, _ in runs),
             np.array([[r["num_samples"] for r in recs] for _, recs, _ in runs], dtype=float),
             np.array([[int(r["solved"]) for r in recs] for _, recs, _ in runs], dtype=float),
             tuple(runs[0][2]),
+            tuple(f[0] for f in fits) if known else (),  # type: ignore[index]
+            tuple(f[1] for f in fits) if known else (),  # type: ignore[index]
         )
     return curves
 
@@ -167,22 +179,27 @@ def markdown_table(curves: dict[str, MethodCurves]) -> str:
         if budget is None
         else (f"solved at {baseline.method}'s spend ({budget:,.0f} samples)")
     )
+    name = "baseline" if baseline is None else baseline.method
     lines = [
-        f"| method | seeds | samples / attempted problem | {header} "
+        f"| method | seeds | samples / attempted problem | vs {name} | {header} "
         f"| solved at the least spend ({least:,.0f} samples) | total solved "
-        "| total samples (mean ± s.e.) |",
-        "|---|---:|---:|---:|---:|---:|---:|",
+        "| total samples (mean ± s.e.) | gradient steps | training (s) |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
+    base_per_problem = None if baseline is None else float(baseline.samples.mean())
     for method, c in curves.items():
         totals = c.samples.sum(axis=1)
         per_problem, per_problem_se = mean_se(totals / c.samples.shape[1])
         total, total_se = mean_se(totals)
         solved, solved_se = mean_se(c.solved.sum(axis=1))
         at = "-" if budget is None else f"{c.solved_at(budget):.1f}"
+        ratio = "-" if not base_per_problem else f"{per_problem / base_per_problem:.2f}x"
+        steps = f"{np.mean(c.gradient_steps):,.0f}" if c.gradient_steps else "-"
+        seconds = f"{np.mean(c.training_s):,.0f}" if c.training_s else "-"
         lines.append(
-            f"| {method} | {len(c.seeds)} | {per_problem:,.0f} ± {per_problem_se:,.0f} | {at} "
-            f"| {c.solved_at(least):.1f} | {solved:.1f} ± {solved_se:.1f} "
-            f"| {total:,.0f} ± {total_se:,.0f} |"
+            f"| {method} | {len(c.seeds)} | {per_problem:,.0f} ± {per_problem_se:,.0f} | {ratio} "
+            f"| {at} | {c.solved_at(least):.1f} | {solved:.1f} ± {solved_se:.1f} "
+            f"| {total:,.0f} ± {total_se:,.0f} | {steps} | {seconds} |"
         )
     return "\n".join(lines)
 

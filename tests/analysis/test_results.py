@@ -309,3 +309,18 @@ def test_lifelong_method_labels_name_the_weighting_and_a_non_default_feature_gro
     assert method_label({**base, "features": "scene"}) == "mixture+replay [scene]"
     assert method_label({**base, "sampler/weighting": "competence"}) == "mixture@competence+replay"
     assert method_label({"sampler": "uniform", "features": "scene"}) == "uniform"
+
+
+def test_the_lifelong_table_gives_the_ratio_to_uniform_and_the_training_work(tmp_path):
+    root = lifelong_multirun(tmp_path / "multirun")
+    folder = root / "2"  # mixture+replay, seed 0: two updates of 5 and 7 steps, 1.5 s + 2 s
+    cycles = [{"cycle": 0, "gradient_steps": 5, "models": [{"seconds": 1.5}]},
+              {"cycle": 1, "gradient_steps": 7, "models": [{"seconds": 2.0}]}]  # fmt: skip
+    (folder / "cycles.jsonl").write_text("".join(json.dumps(c) + "\n" for c in cycles))
+    curves = lifelong.read_runs(root)
+    assert curves["mixture+replay"].gradient_steps == (12, 5)  # seed 1 keeps the default 5
+    assert curves["mixture+replay"].training_s == (3.5, 0.0)
+    row = next(r for r in lifelong.markdown_table(curves).splitlines() if "mixture+replay" in r)
+    # mixture+replay 75 per problem against uniform's 150
+    assert row.startswith("| mixture+replay | 2 | 75 ± 25 | 0.50x |")
+    assert row.endswith("| 8 | 2 |")  # mean steps (12 + 5) / 2 = 8.5 -> "8"; seconds 1.75

@@ -217,8 +217,14 @@ def test_aggregating_hand_made_runs(tmp_path):
     assert "uniform's spend (300 samples)" in table[0]
     assert "least spend (150 samples)" in table[0]
     # per attempted problem: 50, 100 -> 75 ± 25; at the least spend uniform has solved 0.75
-    assert table[2] == "| mixture+replay | 2 | 75 ± 25 | 1.5 | 1.5 | 1.5 ± 0.5 | 150 ± 50 |"
-    assert table[3] == "| uniform | 2 | 150 ± 50 | 1.5 | 0.8 | 1.5 ± 0.5 | 300 ± 100 |"
+    # vs uniform: 75 / 150; no cycles.jsonl in these folders: no training columns
+    assert (
+        table[2]
+        == "| mixture+replay | 2 | 75 ± 25 | 0.50x | 1.5 | 1.5 | 1.5 ± 0.5 | 150 ± 50 | - | - |"
+    )
+    assert (
+        table[3] == "| uniform | 2 | 150 ± 50 | 1.00x | 1.5 | 0.8 | 1.5 ± 0.5 | 300 ± 100 | - | - |"
+    )
     analysis.main([str(tmp_path)])
     assert (tmp_path / "lifelong.png").exists() and (tmp_path / "lifelong.md").exists()
     only_seed_1 = analysis.read_runs(tmp_path, seeds=[1])
