@@ -21,3 +21,4 @@ domain:
   _target_: tamp_ll.domains.household.suite.HouseholdSuite
   active: mixed
   settle_steps: 240  # the suite simulates every member's problems with its own client
+  features: ${features}  # the `features` config group; every member reads it too

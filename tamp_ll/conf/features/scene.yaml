@@ -1,6 +1,8 @@
-# Scene-aware sampler features (planar domains only so far): everything in the target's
-# frame, the container's regions and the nearest other objects
-# (domains/planar/features.py: SceneFeatures; docs/architecture.md, "Feature groups").
+# Scene-aware sampler features (planar and household domains): everything in the target's
+# frame, the container's regions or descriptors and the nearest other objects
+# (domains/planar/features.py and domains/household/features.py: SceneFeatures;
+# docs/architecture.md, "Feature groups"). Household NavigateTo params become (distance,
+# bearing) in the target's frame (docs/household.md, "Scene features").
 # A bank trained under one group is refused under the other.
 name: scene
 # Settings (SceneFeatures' defaults otherwise): +features.neighbors=<k> (nearest objects

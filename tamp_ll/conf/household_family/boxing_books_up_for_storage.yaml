@@ -13,3 +13,4 @@ books_on_floor: [0, 1]
 book_extents: [[0.2, 0.26], [0.14, 0.18], [0.03, 0.05]]
 table_extents: [[0.6, 0.8], [1.0, 1.4], [0.7, 0.75]]
 box_extents: [[0.6, 0.7], [0.45, 0.55], [0.2, 0.25]]   # 0.55-0.65 x 0.42-0.5: 50% (issue 18)
+features: ${features}  # the `features` config group (conf/features/)

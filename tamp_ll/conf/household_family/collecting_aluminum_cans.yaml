@@ -14,3 +14,4 @@ cans_under_table: [0, 1]
 can_extents: [[0.06, 0.07], [0.06, 0.07], [0.11, 0.13]]   # diameter (x), unused y, height
 table_extents: [[0.6, 0.8], [1.0, 1.4], [0.7, 0.75]]
 bin_extents: [[0.3, 0.36], [0.3, 0.36], [0.45, 0.55]]
+features: ${features}  # the `features` config group (conf/features/)

@@ -12,3 +12,4 @@ num_doors: [2, 3]
 door_extents: [[0.04, 0.04], [0.8, 0.95], [2.0, 2.05]]
 clutter_per_door: [1, 3]
 door_clutter_distance: [0.3, 0.7]   # centre of a blocker in front of its door
+features: ${features}  # the `features` config group (conf/features/)

@@ -13,3 +13,4 @@ window_extents: [[0.04, 0.04], [0.6, 1.0], [0.6, 0.9]]
 sill_height: [0.8, 1.0]
 dresser_probability: 0.7
 dresser_extents: [[0.55, 0.7], [0.9, 1.3], [0.6, 0.75]]   # below the sill
+features: ${features}  # the `features` config group (conf/features/)

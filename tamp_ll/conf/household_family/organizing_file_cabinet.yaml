@@ -12,3 +12,4 @@ num_folders: [1, 2]               # 2-3 folders: 25% (24 problems) since issue 1
 folder_extents: [[0.3, 0.32], [0.22, 0.24], [0.01, 0.02]]
 desk_extents: [[0.6, 0.7], [1.0, 1.3], [0.72, 0.76]]
 cabinet_extents: [[0.45, 0.5], [0.45, 0.5], [0.7, 0.8]]   # depth, width, height; 2 drawers
+features: ${features}  # the `features` config group (conf/features/)

@@ -20,3 +20,4 @@ coffee_table_scale: [0.62, 0.72]  # globalScaling of table.urdf: 0.93-1.08 x 0.6
 counter_extents: [[0.55, 0.65], [2.2, 2.6], [0.85, 0.9]]
 sink_extents: [[0.3, 0.35], [0.35, 0.4], [0.04, 0.06]]
 rag_extents: [[0.14, 0.18], [0.14, 0.18], [0.01, 0.02]]
+features: ${features}  # the `features` config group (conf/features/)

@@ -19,3 +19,4 @@ num_mugs: [0, 1]
 mug_scale: [1.1, 1.5]             # globalScaling: 0.09-0.12 x 0.13-0.18 x 0.11-0.15
 table_extents: [[0.8, 1.0], [1.2, 1.5], [0.72, 0.76]]
 fridge_extents: [[0.45, 0.55], [0.5, 0.6], [1.3, 1.5]]   # depth, width, height; 3 levels
+features: ${features}  # the `features` config group (conf/features/)

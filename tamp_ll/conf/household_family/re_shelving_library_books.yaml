@@ -20,3 +20,4 @@ shelf_depth: [0.18, 0.22]         # books stick out at the front of the shallow 
 level_headroom: [0.02, 0.2]       # shelf height = levels * 0.34 + headroom
 level_slack: [0.16, 0.24]        # level width beyond its two longest books (0.1-0.18: 46% since issue 18)
 top_row_height: [0.18, 0.24]
+features: ${features}  # the `features` config group (conf/features/)

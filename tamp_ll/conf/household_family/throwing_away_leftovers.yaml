@@ -14,3 +14,4 @@ item_extents: [[0.1, 0.16], [0.1, 0.16], [0.04, 0.1]]
 counter_extents: [[0.55, 0.65], [1.2, 1.6], [0.85, 0.9]]
 coffee_table_extents: [[0.6, 0.8], [0.9, 1.1], [0.4, 0.45]]
 trash_extents: [[0.38, 0.44], [0.38, 0.44], [0.5, 0.6]]
+features: ${features}  # the `features` config group (conf/features/)

@@ -20,3 +20,4 @@ shoe_extents: [[0.26, 0.3], [0.1, 0.12], [0.11, 0.14]]
 toy_scale: [2.0, 2.5]             # globalScaling: 0.15-0.19 x 0.19-0.24 x 0.12-0.15
 bed_extents: [[1.9, 2.0], [1.2, 1.6], [0.5, 0.55]]   # length from the wall, width, height
 suitcase_extents: [[0.9, 1.0], [0.55, 0.6], [0.22, 0.26]]
+features: ${features}  # the `features` config group (conf/features/)

@@ -6,9 +6,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import GroundAtom, Object, Task
 from tamp_ll.domains.household.catalog import BOOK, STORAGE_BOX, TABLE
 from tamp_ll.domains.household.family import Extents, HouseholdFamily, as_extents
+from tamp_ll.domains.household.features import FeatureSpec
 from tamp_ll.domains.household.scene import as_count, faces_of, flags_for, sample_count
 from tamp_ll.domains.household.world import INSIDE
 
@@ -30,8 +32,11 @@ class BoxingBooksUpForStorage(HouseholdFamily):
         book_extents: Extents,
         table_extents: Extents,
         box_extents: Extents,
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
-        super().__init__(settle_steps, room_width, room_length, num_clutter, clutter_extents)
+        super().__init__(
+            settle_steps, room_width, room_length, num_clutter, clutter_extents, features
+        )
         self.num_books = as_count(num_books)
         self.books_on_floor = as_count(books_on_floor)
         self.book_extents = as_extents(book_extents)

@@ -6,10 +6,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import GroundAtom, Object, Task
 from tamp_ll.domains.household import bodies
 from tamp_ll.domains.household.catalog import BIN, CAN, FLOOR, TABLE
 from tamp_ll.domains.household.family import Extents, HouseholdFamily, as_extents
+from tamp_ll.domains.household.features import FeatureSpec
 from tamp_ll.domains.household.scene import (
     as_count,
     faces_of,
@@ -40,8 +42,11 @@ class CollectingAluminumCans(HouseholdFamily):
         can_extents: Extents,
         table_extents: Extents,
         bin_extents: Extents,
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
-        super().__init__(settle_steps, room_width, room_length, num_clutter, clutter_extents)
+        super().__init__(
+            settle_steps, room_width, room_length, num_clutter, clutter_extents, features
+        )
         self.num_cans = as_count(num_cans)
         self.cans_on_table = as_count(cans_on_table)
         self.cans_under_table = as_count(cans_under_table)

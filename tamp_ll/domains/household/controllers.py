@@ -41,7 +41,9 @@ from tamp_ll.domains.household.kinematics import (
     held_object,
     in_reach,
     nav_base,
+    nav_offset_from_target_frame,
     release_pose,
+    target_frame_nav,
     upright_box,
     yaw_of,
 )
@@ -142,7 +144,8 @@ class HouseholdControllers:
         objs = ground_op.objects
         params = np.asarray(params, dtype=float)
         if name == NAVIGATE.name:
-            result = self._navigate(state, objs[0], params)
+            target_frame = target_frame_nav(ground_op.controller.param_names)
+            result = self._navigate(state, objs[0], params, target_frame)
         elif name == GRASP.name:
             result = self._grasp(state, objs[0], objs[1], params)
         elif name in PLACE_CONTROLLERS:
@@ -207,9 +210,13 @@ class HouseholdControllers:
         return world.free_drift(watched, steps, [world.body_of[o] for o in movables])
 
     # ----- controllers ------------------------------------------------------------------
-    def _navigate(self, state: State, obj: Object, params: np.ndarray) -> State | None:
-        x, y, yaw = nav_base(state, obj, params)
-        if math.hypot(float(params[0]), float(params[1])) < 1e-9:
+    def _navigate(
+        self, state: State, obj: Object, params: np.ndarray, target_frame: bool
+    ) -> State | None:
+        """Teleport the base to the params' pose (world offset, or target frame: kinematics.py)."""
+        x, y, yaw = nav_base(state, obj, params, target_frame)
+        offset = nav_offset_from_target_frame(state, obj, params) if target_frame else params
+        if math.hypot(float(offset[0]), float(offset[1])) < 1e-9:
             return self._fail("navigate: zero offset")
         if not base_in_room(state, x, y) or self.base_collides(state, x, y, yaw):
             return self._fail("navigate: base outside the room or colliding")

@@ -6,8 +6,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import GroundAtom, Object, Task
 from tamp_ll.domains.household.catalog import CLUTTER
+from tamp_ll.domains.household.features import FeatureSpec
 from tamp_ll.domains.household.scene import (
     Range,
     Scene,
@@ -40,8 +42,9 @@ class HouseholdFamily(HouseholdDomain):
         room_length: Sequence[float],
         num_clutter: Sequence[int],
         clutter_extents: Extents,
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
-        super().__init__(settle_steps)
+        super().__init__(settle_steps, features)
         self.room_width = as_range(room_width)
         self.room_length = as_range(room_length)
         self.num_clutter = as_count(num_clutter)

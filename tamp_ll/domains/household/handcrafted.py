@@ -18,7 +18,12 @@ from tamp_ll.core.structs import GroundOperator, Object, State
 from tamp_ll.domains.household import bodies
 from tamp_ll.domains.household import geometry as geo
 from tamp_ll.domains.household.catalog import EXTENTS, POS, spec_of
-from tamp_ll.domains.household.kinematics import nav_base, yaw_of
+from tamp_ll.domains.household.kinematics import (
+    nav_base,
+    nav_target_frame_from_offset,
+    target_frame_nav,
+    yaw_of,
+)
 from tamp_ll.domains.household.symbolic import (
     GRASP,
     NAVIGATE,
@@ -46,7 +51,8 @@ def handcrafted_draw(
     objs = ground_op.objects
     if name == NAVIGATE.name:
         limit = PROPOSAL_TRIES if max_tries is None else max(1, min(PROPOSAL_TRIES, max_tries))
-        return _draw_navigate(state, objs[0], rng, limit, base_collides)
+        target_frame = target_frame_nav(ground_op.controller.param_names)
+        return _draw_navigate(state, objs[0], rng, limit, base_collides, target_frame)
     if name == GRASP.name:
         low, high = GRASP.low_array, GRASP.high_array
         return rng.uniform(low, high), 1
@@ -61,23 +67,31 @@ def _draw_navigate(
     rng: np.random.Generator,
     limit: int,
     base_collides: BaseCollides,
+    target_frame: bool,
 ) -> tuple[np.ndarray, int]:
+    """A world-frame distance and angle around obj, as the run's NavigateTo params."""
     params = np.zeros(2)
     for tries in range(1, limit + 1):
         distance = rng.uniform(*NAV_DISTANCE)
         angle = rng.uniform(-math.pi, math.pi)
         params = np.array([distance * math.cos(angle), distance * math.sin(angle)])
-        if not navigate_rejected(state, obj, params, base_collides):
+        if target_frame:
+            params = nav_target_frame_from_offset(state, obj, params)
+        if not navigate_rejected(state, obj, params, base_collides, target_frame):
             return params, tries
     return params, limit
 
 
 def navigate_rejected(
-    state: State, obj: Object, params: np.ndarray, base_collides: BaseCollides
+    state: State,
+    obj: Object,
+    params: np.ndarray,
+    base_collides: BaseCollides,
+    target_frame: bool = False,
 ) -> bool:
     """The NavigateTo rejection test: the base at the params' pose collides (hand-crafted
     draws, and learned proposals under `sampler.proposal_precheck`)."""
-    return base_collides(state, *nav_base(state, obj, params))
+    return base_collides(state, *nav_base(state, obj, params, target_frame))
 
 
 def place_faces(state: State, name: str, objs: tuple[Object, ...]) -> list[geo.Face]:

@@ -124,9 +124,42 @@ def local_corners(state: State, obj: Object, target: Object) -> np.ndarray:
     return geo.to_frame(geo.corners(box_of(state[obj])), tvec[POS], yaw_of(tvec))
 
 
-def nav_base(state: State, obj: Object, params: np.ndarray) -> tuple[float, float, float]:
-    """Base pose (x, y, yaw) of NavigateTo(obj): offset from obj, facing it."""
+# NavigateTo's params under `features=scene`: the base's distance from the target's centre
+# and its bearing from the target's +x axis (its yaw), so "stand in front of it" is one
+# value whatever the target's yaw. Under `operator` they are the world offset (dx, dy).
+# Either way the base faces the target's centre (docs/household.md, "Scene features").
+TARGET_FRAME_NAV_PARAMS = ("distance", "bearing")
+
+
+def target_frame_nav(param_names: Sequence[str]) -> bool:
+    """NavigateTo params named so are (distance, bearing) in the target's frame."""
+    return tuple(param_names) == TARGET_FRAME_NAV_PARAMS
+
+
+def nav_offset_from_target_frame(state: State, obj: Object, params: np.ndarray) -> np.ndarray:
+    """World offset (dx, dy) of target-frame NavigateTo params (distance, bearing)."""
+    distance, bearing = float(params[0]), float(params[1])
+    angle = yaw_of(state[obj]) + bearing
+    return np.array([distance * math.cos(angle), distance * math.sin(angle)])
+
+
+def nav_target_frame_from_offset(state: State, obj: Object, offset: np.ndarray) -> np.ndarray:
+    """Target-frame NavigateTo params (distance, bearing) of a world offset (dx, dy)."""
+    dx, dy = float(offset[0]), float(offset[1])
+    bearing = geo.wrap_angle(math.atan2(dy, dx) - yaw_of(state[obj]))
+    return np.array([math.hypot(dx, dy), bearing])
+
+
+def nav_base(
+    state: State, obj: Object, params: np.ndarray, target_frame: bool = False
+) -> tuple[float, float, float]:
+    """Base pose (x, y, yaw) of NavigateTo(obj): offset from obj, facing it.
+
+    `params` are the world offset (dx, dy), or (distance, bearing) with `target_frame`.
+    """
     center = state[obj][POS]
+    if target_frame:
+        params = nav_offset_from_target_frame(state, obj, params)
     dx, dy = float(params[0]), float(params[1])
     return float(center[0] + dx), float(center[1] + dy), math.atan2(-dy, -dx)
 

@@ -6,9 +6,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import GroundAtom, Object, Task
 from tamp_ll.domains.household.catalog import CLUTTER, DOOR
 from tamp_ll.domains.household.family import Extents, HouseholdFamily, as_extents
+from tamp_ll.domains.household.features import FeatureSpec
 from tamp_ll.domains.household.scene import as_count, as_range, flags_for, sample_count
 from tamp_ll.domains.household.world import LOCKED
 
@@ -29,8 +31,11 @@ class LockingEveryDoor(HouseholdFamily):
         door_extents: Extents,
         clutter_per_door: Sequence[int],
         door_clutter_distance: Sequence[float],
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
-        super().__init__(settle_steps, room_width, room_length, num_clutter, clutter_extents)
+        super().__init__(
+            settle_steps, room_width, room_length, num_clutter, clutter_extents, features
+        )
         self.num_doors = as_count(num_doors)
         self.door_extents = as_extents(door_extents)
         self.clutter_per_door = as_count(clutter_per_door)

@@ -6,9 +6,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import GroundAtom, Object, Task
 from tamp_ll.domains.household.catalog import DRESSER, WINDOW
 from tamp_ll.domains.household.family import Extents, HouseholdFamily, as_extents
+from tamp_ll.domains.household.features import FeatureSpec
 from tamp_ll.domains.household.scene import as_count, as_range, flags_for, sample_count
 from tamp_ll.domains.household.world import IS_CLOSED, LOCKED
 
@@ -31,8 +33,11 @@ class LockingEveryWindow(HouseholdFamily):
         sill_height: Sequence[float],
         dresser_probability: float,
         dresser_extents: Extents,
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
-        super().__init__(settle_steps, room_width, room_length, num_clutter, clutter_extents)
+        super().__init__(
+            settle_steps, room_width, room_length, num_clutter, clutter_extents, features
+        )
         self.num_windows = as_count(num_windows)
         self.window_extents = as_extents(window_extents)
         self.sill_height = as_range(sill_height)

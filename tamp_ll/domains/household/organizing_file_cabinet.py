@@ -6,10 +6,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import GroundAtom, Object, Task
 from tamp_ll.domains.household import bodies
 from tamp_ll.domains.household.catalog import DESK, FILE_CABINET, FOLDER
 from tamp_ll.domains.household.family import Extents, HouseholdFamily, as_extents
+from tamp_ll.domains.household.features import FeatureSpec
 from tamp_ll.domains.household.scene import as_count, faces_of, flags_for, sample_count
 from tamp_ll.domains.household.world import INSIDE, IS_CLOSED
 
@@ -31,8 +33,11 @@ class OrganizingFileCabinet(HouseholdFamily):
         folder_extents: Extents,
         desk_extents: Extents,
         cabinet_extents: Extents,
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
-        super().__init__(settle_steps, room_width, room_length, num_clutter, clutter_extents)
+        super().__init__(
+            settle_steps, room_width, room_length, num_clutter, clutter_extents, features
+        )
         self.num_folders = as_count(num_folders)
         self.folder_extents = as_extents(folder_extents)
         self.desk_extents = as_extents(desk_extents)

@@ -6,6 +6,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import GroundAtom, Object, Task
 from tamp_ll.domains.household.catalog import (
     COFFEE_TABLE,
@@ -17,6 +18,7 @@ from tamp_ll.domains.household.catalog import (
     SINK,
 )
 from tamp_ll.domains.household.family import Extents, HouseholdFamily, as_extents
+from tamp_ll.domains.household.features import FeatureSpec
 from tamp_ll.domains.household.scene import (
     as_count,
     as_range,
@@ -56,8 +58,11 @@ class PolishingFurniture(HouseholdFamily):
         counter_extents: Extents,
         sink_extents: Extents,
         rag_extents: Extents,
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
-        super().__init__(settle_steps, room_width, room_length, num_clutter, clutter_extents)
+        super().__init__(
+            settle_steps, room_width, room_length, num_clutter, clutter_extents, features
+        )
         self.num_dusty = as_count(num_dusty)
         self.furniture_extents = as_extents(furniture_extents)
         self.coffee_table_scale = as_range(coffee_table_scale)

@@ -6,10 +6,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import GroundAtom, Object, Task
 from tamp_ll.domains.household import bodies
 from tamp_ll.domains.household.catalog import BOOK, SHELF, SHELVED_BOOKS, TABLE
 from tamp_ll.domains.household.family import Extents, HouseholdFamily, as_extents
+from tamp_ll.domains.household.features import FeatureSpec
 from tamp_ll.domains.household.scene import (
     as_count,
     as_range,
@@ -50,8 +52,11 @@ class ReShelvingLibraryBooks(HouseholdFamily):
         level_headroom: Sequence[float],
         level_slack: Sequence[float],
         top_row_height: Sequence[float],
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
-        super().__init__(settle_steps, room_width, room_length, num_clutter, clutter_extents)
+        super().__init__(
+            settle_steps, room_width, room_length, num_clutter, clutter_extents, features
+        )
         self.num_levels = as_count(num_levels)
         self.spare_slots = as_count(spare_slots)
         self.book_extents = as_extents(book_extents)

@@ -6,7 +6,9 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import Task
+from tamp_ll.domains.household.features import FeatureSpec
 from tamp_ll.domains.household.world import HouseholdDomain
 from tamp_ll.domains.registry import HOUSEHOLD_FAMILIES
 
@@ -23,11 +25,22 @@ class HouseholdSuite(HouseholdDomain):
     name = "household_suite"
 
     def __init__(
-        self, members: Mapping[str, HouseholdDomain], active: str, settle_steps: int
+        self,
+        members: Mapping[str, HouseholdDomain],
+        active: str,
+        settle_steps: int,
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
-        super().__init__(settle_steps)
+        """`members` must use the suite's feature set (each reads the run's `features`)."""
+        super().__init__(settle_steps, features)
         if not members:
             raise ValueError("household_suite needs at least one member family")
+        mixed = sorted(n for n, m in members.items() if m.feature_group != self.feature_group)
+        if mixed:
+            raise ValueError(
+                f"suite members {', '.join(mixed)} use other features than "
+                f"features={self.feature_group}"
+            )
         self.members: dict[str, HouseholdDomain] = {}
         for name, member in members.items():
             if name != member.name:

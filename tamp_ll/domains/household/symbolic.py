@@ -6,6 +6,8 @@ Every family shares them, so a generic sampler per controller pools across famil
 
 from __future__ import annotations
 
+import math
+
 from tamp_ll.core.structs import (
     Controller,
     GroundAtom,
@@ -38,6 +40,7 @@ from tamp_ll.domains.household.catalog import (
 )
 from tamp_ll.domains.household.kinematics import (
     REACHABLE_DISTANCE,
+    TARGET_FRAME_NAV_PARAMS,
     local_corners,
     reach_distance,
 )
@@ -47,6 +50,12 @@ GRASP_OFFSET_HIGH = (0.2, 0.2, 0.2)  # Grasp: U[-.2,.2]^2 x U[0,.2] (hand-crafte
 PLACE_OFFSET_BOUND = (2.0, 2.0, 1.0)  # Place* boxes: release offset from the target centre
 
 NAVIGATE = Controller("NavigateTo", ("dx", "dy"), (-2.0, -2.0), (2.0, 2.0))
+# NavigateTo under `features=scene`: (distance, bearing) in the target's frame
+# (kinematics.py: TARGET_FRAME_NAV_PARAMS), distances up to the world box's half-width (the
+# hand-crafted sampler's farthest draw).
+NAVIGATE_TARGET_FRAME = Controller(
+    "NavigateTo", TARGET_FRAME_NAV_PARAMS, (0.0, -math.pi), (2.0, math.pi)
+)
 GRASP = Controller(
     "Grasp",
     ("dx", "dy", "dz"),
@@ -94,7 +103,7 @@ def _atoms(*pairs: tuple[Predicate, tuple[Variable, ...]]) -> frozenset[LiftedAt
     return frozenset(LiftedAtom(pred, args) for pred, args in pairs)
 
 
-def _operators() -> tuple[Operator, ...]:
+def _operators(navigate: Controller) -> tuple[Operator, ...]:
     o, s = Variable("o", MOVABLE), Variable("s", FURNITURE)
     c, t = Variable("c", CONTAINER), Variable("t", ENTITY)
     d, r = Variable("d", LOCKABLE), Variable("r", RAG)
@@ -124,7 +133,7 @@ def _operators() -> tuple[Operator, ...]:
         )
 
     return (
-        Operator("NavigateTo", (t,), _atoms(nav), _atoms((REACHABLE, (t,))), _atoms(nav), NAVIGATE),
+        Operator("NavigateTo", (t,), _atoms(nav), _atoms((REACHABLE, (t,))), _atoms(nav), navigate),
         grasp("GraspFromSurface", s, ON_TOP, ()),
         grasp("GraspFromContainer", c, INSIDE, ((IS_OPEN, (c,)),)),
         place("PlaceOnTop", (o, s), s, ((ON_TOP, (o, s)),), (), PLACE_ON_TOP),
@@ -178,7 +187,9 @@ def _operators() -> tuple[Operator, ...]:
     )
 
 
-OPERATORS = _operators()
+OPERATORS = _operators(NAVIGATE)
+# The same operators with NavigateTo's params in the target's frame (`features=scene`).
+TARGET_FRAME_OPERATORS = _operators(NAVIGATE_TARGET_FRAME)
 
 
 # ----- relations ---------------------------------------------------------------------------

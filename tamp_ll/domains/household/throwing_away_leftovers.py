@@ -6,10 +6,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import GroundAtom, Object, Task
 from tamp_ll.domains.household import bodies
 from tamp_ll.domains.household.catalog import COUNTER, FLOOR, FOOD, TABLE, TRASH_CAN
 from tamp_ll.domains.household.family import Extents, HouseholdFamily, as_extents
+from tamp_ll.domains.household.features import FeatureSpec
 from tamp_ll.domains.household.scene import (
     as_count,
     faces_of,
@@ -41,8 +43,11 @@ class ThrowingAwayLeftovers(HouseholdFamily):
         counter_extents: Extents,
         coffee_table_extents: Extents,
         trash_extents: Extents,
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
-        super().__init__(settle_steps, room_width, room_length, num_clutter, clutter_extents)
+        super().__init__(
+            settle_steps, room_width, room_length, num_clutter, clutter_extents, features
+        )
         self.num_items = as_count(num_items)
         self.items_under_table = as_count(items_under_table)
         self.item_extents = as_extents(item_extents)

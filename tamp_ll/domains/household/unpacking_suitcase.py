@@ -6,10 +6,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP
 from tamp_ll.core.structs import GroundAtom, Object, Task
 from tamp_ll.domains.household import bodies
 from tamp_ll.domains.household.catalog import BED, CLOTHING, SHOE, SUITCASE, TEDDY_MODEL, TOY
 from tamp_ll.domains.household.family import Extents, HouseholdFamily, as_extents
+from tamp_ll.domains.household.features import FeatureSpec
 from tamp_ll.domains.household.scene import (
     as_count,
     as_range,
@@ -46,8 +48,11 @@ class UnpackingSuitcase(HouseholdFamily):
         toy_scale: Sequence[float],
         bed_extents: Extents,
         suitcase_extents: Extents,
+        features: FeatureSpec = DEFAULT_FEATURE_GROUP,
     ) -> None:
-        super().__init__(settle_steps, room_width, room_length, num_clutter, clutter_extents)
+        super().__init__(
+            settle_steps, room_width, room_length, num_clutter, clutter_extents, features
+        )
         self.num_clothes = as_count(num_clothes)
         self.num_shoes = as_count(num_shoes)
         self.num_toys = as_count(num_toys)

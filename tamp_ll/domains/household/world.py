@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tamp_ll.core.interfaces import Domain, PlanStep
+from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP, Domain, PlanStep
 from tamp_ll.core.structs import (
     GroundAtom,
     GroundOperator,
@@ -31,6 +31,7 @@ from tamp_ll.domains.household import geometry as geo
 from tamp_ll.domains.household import handcrafted, kinematics, symbolic
 from tamp_ll.domains.household.catalog import ABSTRACT_TYPES, CONCRETE_TYPES
 from tamp_ll.domains.household.controllers import HouseholdControllers
+from tamp_ll.domains.household.features import FeatureSpec
 from tamp_ll.domains.household.kinematics import CARRY_GAP, entity_vector, hand_home
 from tamp_ll.domains.household.physics import PhysicsWorld
 from tamp_ll.domains.household.symbolic import (
@@ -69,9 +70,12 @@ class HouseholdDomain(Domain):
     name = "household"
     sampler_namespace = "household"
 
-    def __init__(self, settle_steps: int) -> None:
+    def __init__(self, settle_steps: int, features: FeatureSpec = DEFAULT_FEATURE_GROUP) -> None:
+        """`features` names the feature set (the `features` config group, features.py)."""
         # One pybullet client per domain (DIRECT), dropped when pickled (controllers.py).
         self.simulator = HouseholdControllers(settle_steps)
+        self.feature_set = feats.feature_set(features)
+        self.feature_group = self.feature_set.group
 
     # ----- lifecycle ----------------------------------------------------------------------
     @property
@@ -106,8 +110,9 @@ class HouseholdDomain(Domain):
 
     @property
     def operators(self) -> tuple[Operator, ...]:
-        """NavigateTo, Grasp*, Place*, Open, Close, Lock, Clean."""
-        return OPERATORS
+        """NavigateTo, Grasp*, Place*, Open, Close, Lock, Clean (NavigateTo's params in the
+        feature set's frame: world offsets, or the target's frame under `scene`)."""
+        return self.feature_set.operators
 
     def abstract(self, state: State) -> frozenset[GroundAtom]:
         """Atoms of a state (cached on it)."""
@@ -160,7 +165,11 @@ class HouseholdDomain(Domain):
         if ground_op.controller.name != symbolic.NAVIGATE.name:
             return False
         return handcrafted.navigate_rejected(
-            state, ground_op.objects[0], np.asarray(params, dtype=float), self.base_collides
+            state,
+            ground_op.objects[0],
+            np.asarray(params, dtype=float),
+            self.base_collides,
+            kinematics.target_frame_nav(ground_op.controller.param_names),
         )
 
     def free_drift(self, state: State, seconds: float) -> float:
@@ -170,12 +179,12 @@ class HouseholdDomain(Domain):
 
     # ----- learning interface (features.py) -----------------------------------------------
     def features(self, state: State, objects: Sequence[Object]) -> np.ndarray:
-        """Robot (7), payload (10), then each operator object's geometry (10 each)."""
-        return feats.features(state, objects)
+        """The composed feature set's features of the operator objects (features.py)."""
+        return self.feature_set.compute(state, objects)
 
     def feature_names(self, ground_op: GroundOperator) -> tuple[str, ...]:
-        """`robot.*`, `payload.*`, then `<role>.*` for the controller's object roles."""
-        return feats.feature_names(ground_op)
+        """The composed feature set's names for this operator (features.py)."""
+        return self.feature_set.names(ground_op)
 
     def aux_signals(
         self, state: State, ground_op: GroundOperator, params: np.ndarray

@@ -205,7 +205,12 @@ def test_a_bank_from_the_other_group_is_refused_with_one_line():
     "overrides, fragment",
     [
         (["sampler=mixture", "sampler.checkpoint={bank}"], "features=scene; this run uses"),
-        (["features=scene", "domain=household/polishing_furniture"], "not implemented"),
+        # Household computes `scene` too (tests/domains/household/test_scene_features.py),
+        # with the same settings checks.
+        (
+            ["features=scene", "domain=household/polishing_furniture", "+features.bogus=1"],
+            "features=scene has no setting bogus",
+        ),
         (["features=scene", "domain=push"], "not implemented for domain push"),
     ],
 )
