@@ -6,7 +6,8 @@ STAMP := $(VENV)/.installed
 export WANDB_MODE ?= offline
 
 .PHONY: setup run solve test lint format check-install bench calibrate calibrate-household \
-	gallery gallery-household lifelong-small lifelong-small-competence lifelong-household study-small clean \
+	gallery gallery-household lifelong-small lifelong-small-competence lifelong-small-scene \
+	lifelong-household study-small clean \
 	results-collect results-status
 
 setup: $(STAMP)
@@ -103,13 +104,20 @@ lifelong-small: setup
 	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
 
 # The outcome-aware mixture (issue 16) beside those runs: competence on seeds 0-2, and its
-# variants (the plan outcome; combined with the geometric weights) on seed 0.
+# variants (the plan outcome; combined with the geometric weights; evidence reset or halved
+# at a model update) on seed 0.
 lifelong-small-competence: setup
 	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay \
 		sampler/weighting=competence hydra.sweep.dir=$(LIFELONG_DIR)/mixture_competence
 	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS_SHORT) sampler=mixture strategy=replay \
-		sampler/weighting=competence_plan,competence_geometric \
+		sampler/weighting=competence_plan,competence_geometric,competence_reset,competence_decay \
 		hydra.sweep.dir=$(LIFELONG_DIR)/mixture_competence_variants
+	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
+
+# The scene features (issue 17) in the lifelong stream: mixture + replay under features=scene.
+lifelong-small-scene: setup
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay features=scene \
+		hydra.sweep.dir=$(LIFELONG_DIR)/mixture_scene
 	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
 
 # The household lifelong results: mixture + replay (geometric and competence weightings)
