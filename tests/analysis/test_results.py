@@ -113,7 +113,11 @@ def test_a_collected_lifelong_study_aggregates_like_its_multirun(tmp_path, capsy
     from_study = out_of(lifelong.main, study, out=tmp_path / "b", name="lifelong.md")
     assert from_study == from_multirun
     # mixture+replay's mean curve: (100, 1), (150, 1.5); at finetune's 140 samples: 1.4 solved
-    assert "| mixture+replay | 2 | 75 ± 25 | 1.5 | 1.4 | 1.5 ± 0.5 | 150 ± 50 |" in from_study
+    # (vs uniform's 150: 0.50x; each job's cycles.jsonl: 5 gradient steps, no fit seconds)
+    assert (
+        "| mixture+replay | 2 | 75 ± 25 | 0.50x | 1.5 | 1.4 | 1.5 ± 0.5 | 150 ± 50 | 5 | 0 |"
+        in from_study
+    )
     assert "| mixture+finetune | 1 | 100 ± 0 | 150 ± 0 | +50% ± 0% | +50% |" in from_study
 
 
