@@ -63,7 +63,7 @@ def test_interrupt_keeps_partial_results_and_says_so_in_one_line(sig, tmp_path):
     wait_for(lambda: len(lines(tmp_path / "metrics.jsonl")) >= 2)
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 130
+    assert proc.returncode == 130, err[-3000:]
     message = err.strip().splitlines()
     assert len(message) == 1 and message[0].startswith("interrupted after "), err
     done = lines(tmp_path / "metrics.jsonl")
