@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -31,6 +31,35 @@ PlanStep = tuple[GroundOperator, np.ndarray, State]
 # with "<group>:", so a model's recorded feature names say which group it reads.
 DEFAULT_FEATURE_GROUP = "operator"
 FEATURE_GROUP_SEPARATOR = ":"
+SCENE_FEATURE_GROUP = "scene"  # the scene-aware group every domain family may offer
+
+
+def parse_feature_spec(
+    spec: str | Mapping[str, Any], default_neighbors: int, default_radius: float
+) -> tuple[str, int, float]:
+    """(group, neighbors, radius) of a `features` config; ValueError names what is wrong.
+
+    `scene` takes `neighbors` (k) and `radius` (the family's defaults otherwise); the default
+    group has no settings (its neighbors and radius are returned unused).
+    """
+    settings = {"name": spec} if isinstance(spec, str) else dict(spec)
+    group = settings.pop("name", None)
+    groups = (DEFAULT_FEATURE_GROUP, SCENE_FEATURE_GROUP)
+    if group not in groups:
+        raise ValueError(f"unknown features group '{group}' (choose from: {', '.join(groups)})")
+    known = ("neighbors", "radius") if group == SCENE_FEATURE_GROUP else ()
+    unknown = sorted(set(settings) - set(known))
+    if unknown:
+        raise ValueError(f"features={group} has no setting {', '.join(unknown)}")
+    neighbors = settings.get("neighbors", default_neighbors)
+    radius = settings.get("radius", default_radius)
+    if isinstance(neighbors, bool) or not isinstance(neighbors, int) or neighbors < 0:
+        raise ValueError(f"features.neighbors must be an integer >= 0, got {neighbors!r}")
+    if isinstance(radius, bool) or not isinstance(radius, int | float) or not radius >= 0:
+        raise ValueError(f"features.radius must be a number >= 0, got {radius!r}")
+    return str(group), int(neighbors), float(radius)
+
+
 # Draws one sampler call may reject before it gives up and returns its last draw: the
 # hand-crafted household NavigateTo sampler and the learned samplers' proposal pre-check
 # (`Domain.proposal_rejected`); every draw is a sample charged to the budget B.

@@ -18,7 +18,12 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP, FEATURE_GROUP_SEPARATOR
+from tamp_ll.core.interfaces import (
+    DEFAULT_FEATURE_GROUP,
+    FEATURE_GROUP_SEPARATOR,
+    SCENE_FEATURE_GROUP,
+    parse_feature_spec,
+)
 from tamp_ll.core.structs import GroundOperator, Object, Operator, State
 from tamp_ll.domains.household import bodies
 from tamp_ll.domains.household import geometry as geo
@@ -142,7 +147,7 @@ def aux_signals(state: State, ground_op: GroundOperator, params: np.ndarray) -> 
 
 # ----- feature sets (the `features` config group) -----------------------------------------
 OPERATOR = DEFAULT_FEATURE_GROUP
-SCENE = "scene"
+SCENE = SCENE_FEATURE_GROUP
 FEATURE_GROUPS = (OPERATOR, SCENE)
 # Objects whose box is farther than this from the target's footprint can be neither within
 # Reachable's distance of a base that reaches the target nor touched by that base's disc.
@@ -395,22 +400,7 @@ def feature_set(spec: FeatureSpec) -> FeatureSet:
     `scene` takes `neighbors` (k) and `radius` (SceneFeatures' defaults otherwise);
     `operator` has no settings.
     """
-    settings = {"name": spec} if isinstance(spec, str) else dict(spec)
-    group = settings.pop("name", None)
-    if group not in FEATURE_GROUPS:
-        raise ValueError(
-            f"unknown features group '{group}' (choose from: {', '.join(FEATURE_GROUPS)})"
-        )
-    known = ("neighbors", "radius") if group == SCENE else ()
-    unknown = sorted(set(settings) - set(known))
-    if unknown:
-        raise ValueError(f"features={group} has no setting {', '.join(unknown)}")
+    group, neighbors, radius = parse_feature_spec(spec, SCENE_NEIGHBORS, SCENE_RADIUS)
     if group == OPERATOR:
         return OperatorFeatures()
-    neighbors = settings.get("neighbors", SCENE_NEIGHBORS)
-    radius = settings.get("radius", SCENE_RADIUS)
-    if isinstance(neighbors, bool) or not isinstance(neighbors, int) or neighbors < 0:
-        raise ValueError(f"features.neighbors must be an integer >= 0, got {neighbors!r}")
-    if isinstance(radius, bool) or not isinstance(radius, int | float) or not radius >= 0:
-        raise ValueError(f"features.radius must be a number >= 0, got {radius!r}")
-    return SceneFeatures(int(neighbors), float(radius))
+    return SceneFeatures(neighbors, radius)

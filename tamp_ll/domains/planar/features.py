@@ -27,7 +27,12 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP, FEATURE_GROUP_SEPARATOR
+from tamp_ll.core.interfaces import (
+    DEFAULT_FEATURE_GROUP,
+    FEATURE_GROUP_SEPARATOR,
+    SCENE_FEATURE_GROUP,
+    parse_feature_spec,
+)
 from tamp_ll.core.structs import GroundOperator, Object, State
 from tamp_ll.domains.planar import geometry as geo
 from tamp_ll.domains.planar.types import (
@@ -51,7 +56,7 @@ if TYPE_CHECKING:
     from tamp_ll.domains.planar.world import PlanarDomain
 
 OPERATOR = DEFAULT_FEATURE_GROUP
-SCENE = "scene"
+SCENE = SCENE_FEATURE_GROUP
 FEATURE_GROUPS = (OPERATOR, SCENE)
 # The scene names carry their group ("scene:target.x"), so the feature names a bank records
 # say which group its models read (core/interfaces.py: feature_group_of).
@@ -315,22 +320,7 @@ def feature_set(spec: FeatureSpec) -> FeatureSet:
     `scene` takes `neighbors` (k) and `radius` (SceneFeatures' defaults otherwise), e.g.
     `+features.neighbors=8`; `operator` has no settings.
     """
-    settings = {"name": spec} if isinstance(spec, str) else dict(spec)
-    group = settings.pop("name", None)
-    if group not in FEATURE_GROUPS:
-        raise ValueError(
-            f"unknown features group '{group}' (choose from: {', '.join(FEATURE_GROUPS)})"
-        )
-    known = ("neighbors", "radius") if group == SCENE else ()
-    unknown = sorted(set(settings) - set(known))
-    if unknown:
-        raise ValueError(f"features={group} has no setting {', '.join(unknown)}")
+    group, neighbors, radius = parse_feature_spec(spec, SCENE_NEIGHBORS, SCENE_RADIUS)
     if group == OPERATOR:
         return OperatorFeatures()
-    neighbors = settings.get("neighbors", SCENE_NEIGHBORS)
-    radius = settings.get("radius", SCENE_RADIUS)
-    if isinstance(neighbors, bool) or not isinstance(neighbors, int) or neighbors < 0:
-        raise ValueError(f"features.neighbors must be an integer >= 0, got {neighbors!r}")
-    if isinstance(radius, bool) or not isinstance(radius, int | float) or not radius >= 0:
-        raise ValueError(f"features.radius must be a number >= 0, got {radius!r}")
-    return SceneFeatures(int(neighbors), float(radius))
+    return SceneFeatures(neighbors, radius)
