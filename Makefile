@@ -7,7 +7,7 @@ export WANDB_MODE ?= offline
 
 .PHONY: setup run solve test lint format check-install bench calibrate calibrate-household \
 	gallery gallery-household lifelong-small lifelong-small-competence lifelong-small-scene \
-	lifelong-household study-small clean \
+	lifelong-paper lifelong-household study-small clean \
 	results-collect results-status
 
 setup: $(STAMP)
@@ -119,6 +119,20 @@ lifelong-small-scene: setup
 	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay features=scene \
 		hydra.sweep.dir=$(LIFELONG_DIR)/mixture_scene
 	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
+
+# The paper's 2D protocol end to end (lifelong=paper: 2,500 problems, 50 updates, 1,000 / 100
+# epochs): uniform and mixture + replay, one job at a time, each planning and fitting on
+# both cores (lifelong.workers=2). About 35 minutes (uniform) and 55 (mixture) on 2 quiet
+# cores (docs/results/lifelong_paper). PAPER_LOOP=plain fits the same models without Lightning.
+PAPER_DIR ?= multirun/lifelong_paper
+PAPER_SEEDS ?= 0,1
+PAPER_LOOP ?= lightning
+PAPER_SWEEP = $(PY) -m tamp_ll.run -m experiment=lifelong lifelong=paper progress=false \
+	lifelong.workers=2 trainer.loop=$(PAPER_LOOP) seed=$(PAPER_SEEDS)
+lifelong-paper: setup
+	$(PAPER_SWEEP) sampler=uniform hydra.sweep.dir=$(PAPER_DIR)/uniform
+	$(PAPER_SWEEP) sampler=mixture strategy=replay hydra.sweep.dir=$(PAPER_DIR)/mixture
+	$(PY) -m tamp_ll.analysis.lifelong $(PAPER_DIR)
 
 # The household lifelong results: mixture + replay (geometric and competence weightings)
 # against the hand-crafted samplers, with the

@@ -280,7 +280,10 @@ def sampling_speed(cfg: DictConfig) -> dict[str, Any]:
 
 # ----- training ----------------------------------------------------------------------------
 def training_speed(cfg: DictConfig) -> dict[str, Any]:
-    """Steps per second of one model through `fit_module`, and where a step's time goes."""
+    """Steps per second of one model through `fit_module` under each `trainer.loop`, and
+    where a step's time goes."""
+    from dataclasses import replace
+
     from tamp_ll.learning.strategies import RetrainDataModule
 
     bench = settings(cfg)
@@ -296,26 +299,37 @@ def training_speed(cfg: DictConfig) -> dict[str, Any]:
     tensors = model.training_tensors(x, phi, z)
     epochs = max(2, -(-int(bench["train_steps"]) // TRAIN_BATCHES_PER_EPOCH))
 
-    def fit(num_epochs: int) -> tuple[float, int]:
+    def fit(num_epochs: int, loop: str) -> tuple[float, int]:
         t0 = time.perf_counter()
-        steps = model.fit(RetrainDataModule(tensors, None, batch, 0), num_epochs, 0, trainer)
+        data = RetrainDataModule(tensors, None, batch, 0)
+        steps = model.fit(data, num_epochs, 0, replace(trainer, loop=loop))
         return time.perf_counter() - t0, steps
 
-    fit(1)  # warm-up (imports, first-call allocations)
-    short_s, short_steps = fit(1)
-    long_s, long_steps = fit(epochs)
-    per_step = (long_s - short_s) / max(long_steps - short_steps, 1)
-    loop = plain_loop_step(model, tensors, batch)
+    loops = ("lightning", "plain") if trainer.accelerator == "cpu" else ("lightning",)
+    timed: dict[str, dict[str, float]] = {}
+    for loop in loops:
+        fit(1, loop)  # warm-up (imports, first-call allocations)
+        short_s, short_steps = fit(1, loop)
+        long_s, long_steps = fit(epochs, loop)
+        per_step = (long_s - short_s) / max(long_steps - short_steps, 1)
+        timed[loop] = {
+            "steps": long_steps,
+            "fit_s": long_s,
+            "steps_per_second": long_steps / long_s,
+            "ms_per_step": 1e3 * per_step,
+            "fit_fixed_overhead_s": max(short_s - short_steps * per_step, 0.0),
+        }
+    loop_ms = plain_loop_step(model, tensors, batch)
+    lightning = timed["lightning"]
     return {
         "batch_size": batch,
-        "steps": long_steps,
-        "fit_s": long_s,
-        "steps_per_second": long_steps / long_s,
-        "steps_per_second_marginal": 1.0 / per_step if per_step > 0 else None,
-        "fit_fixed_overhead_s": max(short_s - short_steps * per_step, 0.0),
-        "ms_per_step": 1e3 * per_step,
-        "plain_loop_ms": {name: 1e3 * s for name, s in loop.items()},
-        "lightning_overhead_ms_per_step": 1e3 * (per_step - loop["total"]),
+        **lightning,
+        "steps_per_second_marginal": (
+            1e3 / lightning["ms_per_step"] if lightning["ms_per_step"] > 0 else None
+        ),
+        "loops": timed,
+        "plain_loop_ms": {name: 1e3 * s for name, s in loop_ms.items()},
+        "lightning_overhead_ms_per_step": lightning["ms_per_step"] - 1e3 * loop_ms["total"],
         "forward_matmul_floor_ms": 1e3 * training_matmul_floor(model, batch),
     }
 
@@ -388,6 +402,8 @@ def side_by_side(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
     members = offline.members_of(study, domain)
     nodes = {name: container(offline.sampler_node(name)) for name in ("uniform", "mixture")}
     samplers = {name: build_sampler(node, domain) for name, node in nodes.items()}
+    # The outcome-aware weighting beside the paper's, on the same bank and problems.
+    nodes["mixture_competence"] = container(offline.sampler_node("mixture@competence"))
     summary: dict[str, Any] = {}
     t0 = time.perf_counter()
     banks = offline.train_banks(study, members, samplers, ctx.seed, ctx.run_dir, summary)
@@ -399,6 +415,7 @@ def side_by_side(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
         ("uniform", "uniform", {}, {}),
         ("mixture", "mixture", {}, {}),
         ("mixture_reuse", "mixture", {}, {"reuse_unchosen": True}),
+        ("mixture_competence", "mixture_competence", {}, {}),
     ]
     results: dict[str, dict[str, Any]] = {}
     times: dict[str, list[float]] = {name: [] for name, *_ in runs}
@@ -444,6 +461,10 @@ def side_by_side(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
             "median_time_per_problem_s"
         ]
         / uniform,
+        "time_ratio_competence_over_geometric": results["mixture_competence"][
+            "median_time_per_problem_s"
+        ]
+        / results["mixture"]["median_time_per_problem_s"],
     }
 
 
@@ -459,6 +480,7 @@ def plan_side(
     from tamp_ll.experiments.common import MetricsWriter
     from tamp_ll.experiments.offline import EVAL_STREAM
     from tamp_ll.experiments.parallel import PlanRecipe, build, plan_indices
+    from tamp_ll.samplers.competence import outcome_weighting
 
     recipe = PlanRecipe(
         domain=container(study.domain),
@@ -468,6 +490,9 @@ def plan_side(
         torch_threads=study.torch_threads,
     )
     path = ctx.run_dir / f"metrics_{name}.jsonl"
+    # An outcome-aware weighting merges its evidence as `experiment=offline` does.
+    competence = outcome_weighting(build(recipe.with_token()).sampler)
+    ledger = competence.new_ledger() if competence is not None else None
     with MetricsWriter(path, {**ctx.identity, "sampler": name}) as out:
         outcomes = plan_indices(
             recipe,
@@ -475,6 +500,7 @@ def plan_side(
             EVAL_STREAM,
             range(int(study.offline.num_eval_problems)),
             on_outcome=(lambda outcome: out.write(outcome.record)) if write else None,
+            ledger=ledger,
         )
     records = [o.record for o in outcomes]
     stats = summarize(records, sum(r["timings"]["total_s"] for r in records))
@@ -545,6 +571,11 @@ def benchmark_table(result: dict[str, Any]) -> str:
             f"{fmt(t['steps_per_second'], 0)} |",
             f"| ms per step (marginal) | {fmt(t['ms_per_step'], 2)} |",
             f"| fixed cost per fit (s) | {fmt(t['fit_fixed_overhead_s'], 2)} |",
+            *(
+                f"| `trainer.loop={name}`: steps per second / ms per step (marginal) | "
+                f"{fmt(v['steps_per_second'], 0)} / {fmt(v['ms_per_step'], 2)} |"
+                for name, v in t.get("loops", {}).items()
+            ),
             f"| plain loop: forward / backward / Adam (ms) | {fmt(loop['forward'], 2)} / "
             f"{fmt(loop['backward'], 2)} / {fmt(loop['optimizer'], 2)} |",
             f"| Lightning overhead per step (ms) | {fmt(t['lightning_overhead_ms_per_step'], 2)} |",
@@ -576,6 +607,8 @@ def benchmark_table(result: dict[str, Any]) -> str:
             )
         lines.append(
             f"\nmixture / uniform time per problem: {s['time_ratio_mixture_over_uniform']:.2f}; "
-            f"mixture_reuse / uniform: {s['time_ratio_mixture_reuse_over_uniform']:.2f}"
+            f"mixture_reuse / uniform: {s['time_ratio_mixture_reuse_over_uniform']:.2f}; "
+            "competence / geometric mixture: "
+            f"{s['time_ratio_competence_over_geometric']:.2f}"
         )
     return "\n".join(lines).rstrip()

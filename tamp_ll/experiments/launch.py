@@ -14,7 +14,6 @@ import itertools
 import logging
 import os
 import re
-import signal
 import sys
 import time
 from collections.abc import Sequence
@@ -29,6 +28,7 @@ from omegaconf import DictConfig, OmegaConf
 from tamp_ll.config.loading import CONFIG_MODULE, CONFIG_NAME, ConfigError, hydra_error_line
 from tamp_ll.config.run_id import reset_process_run_id
 from tamp_ll.experiments.common import RunContext, RunInterrupted
+from tamp_ll.experiments.interrupts import install_signal_handlers
 from tamp_ll.experiments.rundir import (
     RunClaim,
     RunDirError,
@@ -317,15 +317,6 @@ def preflight(line: CommandLine) -> Preflight:
 
 
 # ----- running ------------------------------------------------------------------------------
-def _raise_interrupt(signum: int, frame: Any) -> None:
-    raise KeyboardInterrupt(f"signal {signum}")
-
-
-def install_signal_handlers() -> None:
-    """SIGTERM (what Slurm sends) behaves like Ctrl-C."""
-    signal.signal(signal.SIGTERM, _raise_interrupt)
-
-
 def run_job(cfg: DictConfig) -> Any:
     """Hydra's task function: run one job in its claimed directory, recording its status."""
     from hydra.core.hydra_config import HydraConfig

@@ -13,6 +13,9 @@ from typing import Any
 from tamp_ll.core.settings import settings_from
 
 TRAINER_ACCELERATORS = ("cpu", "gpu", "cuda", "auto")
+# `lightning`: a `lightning.Trainer` per fit. `plain`: the same steps in a bare PyTorch loop,
+# bit-identical on one CPU and without Lightning's per-step cost (docs/performance.md).
+TRAINER_LOOPS = ("lightning", "plain")
 SAMPLING_BACKENDS = ("numpy", "torch")  # the float32 NumPy pass, or the torch reference
 DEFAULT_SAMPLING_STEPS = 10  # k: the reverse steps of a draw (chosen in docs/performance.md)
 
@@ -158,8 +161,20 @@ class TrainerSettings:
     accelerator: str = "cpu"
     devices: int = 1
     precision: str = "32-true"
+    loop: str = "lightning"
 
     def __post_init__(self) -> None:
+        if self.loop not in TRAINER_LOOPS:
+            raise ValueError(
+                f"unknown trainer.loop '{self.loop}' (choose from: {', '.join(TRAINER_LOOPS)})"
+            )
+        if self.loop == "plain" and (
+            self.accelerator != "cpu" or self.devices != 1 or self.precision != "32-true"
+        ):
+            raise ValueError(
+                "trainer.loop=plain fits on one CPU at 32-true precision; "
+                "use trainer.loop=lightning for other accelerators, devices or precisions"
+            )
         if self.accelerator not in TRAINER_ACCELERATORS:
             raise ValueError(
                 f"unknown trainer.accelerator '{self.accelerator}' "

@@ -122,18 +122,21 @@ def fit_module(
     seed: int,
     trainer: TrainerSettings | None = None,
 ) -> int:
-    """Run `epochs` passes of a fresh `lightning.Trainer` over a DataModule; returns steps.
+    """Run `epochs` passes over a DataModule; returns steps.
 
+    `trainer.loop` picks a fresh `lightning.Trainer` or the bare loop of the same steps.
     Lightning turns Ctrl-C into `exit(1)`; that is raised again here as `InterruptedFit`, so
     experiments can save what they have and report the interruption.
     """
-    import lightning as L
-
     if os.environ.get(INTERRUPT_ENV) == "fit":  # test hook: Ctrl-C while a model fits
         os.kill(os.getpid(), signal.SIGINT)
-    _quiet_lightning()
     settings = trainer or TrainerSettings()
     torch.manual_seed(seed)
+    if settings.loop == "plain":
+        return _plain_fit(module, datamodule, epochs)
+    _quiet_lightning()
+    import lightning as L
+
     fitter = L.Trainer(
         max_epochs=epochs,
         accelerator=settings.accelerator,
@@ -153,3 +156,30 @@ def fit_module(
     if fitter.interrupted:
         raise InterruptedFit("interrupted while fitting a model")
     return int(fitter.global_step)
+
+
+def _plain_fit(module: L.LightningModule, datamodule: Any, epochs: int) -> int:
+    """Lightning's automatic optimization, step for step, in a bare loop; returns steps.
+
+    Same order of work as a CPU `lightning.Trainer` (a `training_step`, `zero_grad`,
+    `backward`, the optimizer's step; one pass of the loader per epoch), so the same torch
+    random draws and the same weights, bit for bit (tests/models/test_fitting.py).
+    """
+    module.train()
+    optimizer = cast(torch.optim.Optimizer, module.configure_optimizers())
+    loader = datamodule.train_dataloader()
+    steps = 0
+    try:
+        for _ in range(epochs):
+            for batch_index, batch in enumerate(loader):
+                loss = cast(torch.Tensor, module.training_step(batch, batch_index))
+                optimizer.zero_grad(set_to_none=True)
+                loss.backward()
+                optimizer.step()
+                steps += 1
+    except KeyboardInterrupt as exc:
+        raise InterruptedFit("interrupted while fitting a model") from exc
+    keep = getattr(module, "keep_optimizer_state", None)
+    if keep is not None:
+        keep(optimizer)
+    return steps

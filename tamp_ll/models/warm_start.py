@@ -21,6 +21,10 @@ class WarmStartedModule(L.LightningModule):
             optimizer.load_state_dict(self.optimizer_state)
         return optimizer
 
-    def on_train_end(self) -> None:
+    def keep_optimizer_state(self, optimizer: torch.optim.Optimizer) -> None:
         """Keep Adam's moments for the next warm-started fit."""
-        self.optimizer_state = self.trainer.optimizers[0].state_dict()
+        self.optimizer_state = optimizer.state_dict()
+
+    def on_train_end(self) -> None:
+        """Lightning's end of a fit: keep the optimizer state."""
+        self.keep_optimizer_state(self.trainer.optimizers[0])

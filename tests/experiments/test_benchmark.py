@@ -52,9 +52,19 @@ def test_benchmark_writes_every_section(benchmark_run):
     training = result["training"]
     assert training["batch_size"] == 8 and training["steps"] >= 2
     assert set(training["plain_loop_ms"]) == {"forward", "backward", "optimizer", "total"}
+    loops = training["loops"]
+    assert set(loops) == {"lightning", "plain"} and loops["plain"]["steps"] == training["steps"]
     side = result["side_by_side"]
-    assert set(side["samplers"]) == {"uniform", "mixture", "mixture_reuse", "mixture_reference"}
+    assert set(side["samplers"]) == {
+        "uniform",
+        "mixture",
+        "mixture_reuse",
+        "mixture_competence",
+        "mixture_reference",
+    }
     assert len(side["samplers"]["mixture"]["time_per_problem_s_repeats"]) == 2
+    assert side["time_ratio_competence_over_geometric"] > 0
+    assert (run_dir / "metrics_mixture_competence.jsonl").exists()
     assert side["samplers"]["mixture_reference"]["sampling_settings"]["sampling_steps"] == 4
     # each row reports the k it ran with: the run's 2, the reference's T = 4
     assert side["samplers"]["mixture"]["reverse_steps"] == 2

@@ -42,3 +42,88 @@ def test_pre_batched_loader_is_seeded_and_covers_every_row():
     assert sorted(torch.cat(first)[:, 0].tolist()) == list(range(10))
     with pytest.raises(ValueError, match="empty"):
         PreBatchedLoader(rows(0), 4, seed=0)
+
+
+def _diffusion_pair():
+    import copy
+
+    import numpy as np
+
+    from tamp_ll.models.diffusion import DiffusionModel
+    from tamp_ll.models.fitting import seeded_init
+
+    rng = np.random.default_rng(0)
+    x, phi, z = (
+        rng.uniform(0, 1, (300, 6)),
+        rng.uniform(-1, 1, (300, 2)),
+        rng.uniform(0, 1, (300, 3)),
+    )
+    model = seeded_init(0, DiffusionModel, 6, 2, 3, [-1.0, -1.0], [1.0, 1.0], {"hidden_dim": 32})
+    model.fit_ranges(x, z)
+    return model, copy.deepcopy(model), model.training_tensors(x, phi, z)
+
+
+def _same_weights_and_adam(a, b) -> bool:
+    same_params = all(
+        torch.equal(p, q) for p, q in zip(a.parameters(), b.parameters(), strict=True)
+    )
+    moments = [[s["exp_avg"] for s in m.optimizer_state["state"].values()] for m in (a, b)]
+    return same_params and all(torch.equal(p, q) for p, q in zip(*moments, strict=True))
+
+
+def test_the_plain_loop_fits_the_same_weights_as_lightning_bit_for_bit():
+    from tamp_ll.learning.strategies import ReplayDataModule, RetrainDataModule
+    from tamp_ll.models.config import TrainerSettings
+
+    lightning_model, plain_model, tensors = _diffusion_pair()
+    old = tuple(t[:250] for t in tensors)
+    new = tuple(t[250:] for t in tensors)
+    for loop, model in (("lightning", lightning_model), ("plain", plain_model)):
+        settings = TrainerSettings(loop=loop)
+        fresh = model.fit(RetrainDataModule(tensors, None, 64, 0), 3, 0, settings)
+        # a warm-started replay update continues Adam's moments from the first fit
+        replay = model.fit(ReplayDataModule(new, old, 64, 1), 2, 1, settings)
+        assert (fresh, replay) == (15, 10)  # 5 (old, new) steps an epoch: 64 + 12 rows
+    assert _same_weights_and_adam(lightning_model, plain_model)
+    assert not plain_model.training  # handed back in eval mode, as after a Lightning fit
+
+
+def test_the_plain_nsrt_fit_matches_lightning():
+    import copy
+
+    import numpy as np
+
+    from tamp_ll.learning.strategies import RetrainDataModule
+    from tamp_ll.models.config import TrainerSettings
+    from tamp_ll.models.fitting import seeded_init
+    from tamp_ll.models.nsrt import NSRTModel
+
+    rng = np.random.default_rng(1)
+    x, phi = rng.uniform(0, 1, (100, 4)), rng.uniform(-1, 1, (100, 2))
+    labels = (rng.uniform(size=100) > 0.5).astype(float)
+    first = seeded_init(0, NSRTModel, 4, 2, [-1.0, -1.0], [1.0, 1.0], {"hidden_dim": 16})
+    first.fit_ranges(x)
+    second = copy.deepcopy(first)
+    for loop, model in (("lightning", first), ("plain", second)):
+        regressor = RetrainDataModule(model.regressor_tensors(x, phi), None, 32, 0)
+        classifier = RetrainDataModule(model.classifier_tensors(x, phi, labels), None, 32, 1)
+        steps = model.fit(regressor, classifier, (2, 3), 0, 1.0, TrainerSettings(loop=loop))
+        assert steps == 2 * 4 + 3 * 4
+    assert all(
+        torch.equal(p, q) for p, q in zip(first.parameters(), second.parameters(), strict=True)
+    )
+
+
+@pytest.mark.parametrize(
+    "settings, message",
+    [
+        ({"loop": "fast"}, "unknown trainer.loop 'fast'"),
+        ({"loop": "plain", "precision": "bf16-mixed"}, "trainer.loop=plain fits on one CPU"),
+        ({"loop": "plain", "devices": 2}, "trainer.loop=plain fits on one CPU"),
+    ],
+)
+def test_trainer_loop_settings_are_checked(settings, message):
+    from tamp_ll.models.config import TrainerSettings
+
+    with pytest.raises(ValueError, match=message):
+        TrainerSettings(**settings)
