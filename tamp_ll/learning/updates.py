@@ -138,6 +138,7 @@ class _FitJob:
     fit_args: tuple[Any, ...]  # `model.fit(*fit_args, trainer)`
     report: ModelUpdate  # steps and seconds are filled in after the fit
     data_count: int
+    expected_steps: int  # gradient steps the fit will take (its cost, for dispatch order)
     prepare_s: float = 0.0
 
 
@@ -153,10 +154,24 @@ def _run_fit(
     return job.model, steps, time.perf_counter() - start
 
 
+def _loader_steps(datamodule: Any) -> int:
+    """Gradient steps of one epoch of a DataModule's pre-batched loader."""
+    return len(datamodule.train_dataloader())
+
+
+def dispatch_order(expected_steps: Sequence[int]) -> list[int]:
+    """Job positions, longest fit first (ties in job order): the longest-processing-time
+    rule, so the last fits to start are short ones and the workers finish together."""
+    return sorted(range(len(expected_steps)), key=lambda i: (-expected_steps[i], i))
+
+
 def fit_jobs(
     jobs: Sequence[_FitJob], trainer: TrainerSettings | None, workers: int = 1
 ) -> list[tuple[nn.Module, int, float]]:
-    """Run the fits here (`workers` 1) or in that many loky processes, in job order."""
+    """Run the fits here (`workers` 1) or in that many loky processes; results in job order.
+
+    Fits are seeded and independent, so neither the process nor the order changes a model.
+    """
     import torch
 
     threads = torch.get_num_threads()
@@ -164,8 +179,14 @@ def fit_jobs(
         return [_run_fit(job, trainer, threads) for job in jobs]
     from joblib import Parallel, delayed
 
-    runner = Parallel(n_jobs=min(workers, len(jobs)), backend="loky")
-    return list(runner(delayed(_run_fit)(job, trainer, threads) for job in jobs))
+    order = dispatch_order([job.expected_steps for job in jobs])
+    # One fit per task (no auto-batching), handed out longest first.
+    runner = Parallel(n_jobs=min(workers, len(jobs)), backend="loky", batch_size=1)
+    fitted = list(runner(delayed(_run_fit)(jobs[i], trainer, threads) for i in order))
+    results: list[tuple[nn.Module, int, float]] = [fitted[0]] * len(jobs)
+    for position, result in zip(order, fitted, strict=True):
+        results[position] = result
+    return results
 
 
 def _register(
@@ -286,6 +307,7 @@ def _prepare_diffusion(
         (datamodule, epochs, seed),
         ModelUpdate(f"{kind}:{key}", plan.fresh, _num(plan.new), _num(plan.old), epochs, 0, 0.0),
         _num(plan.new) + _num(_select(old, spec, key, positives)),
+        epochs * _loader_steps(datamodule),
     )
 
 
@@ -379,4 +401,6 @@ def _prepare_nsrt(
         (regressor_data, classifier_data, epochs, seed, pos_weight),
         ModelUpdate(f"{kind}:{key}", plan.fresh, _num(plan.new), _num(plan.old), epochs[0], 0, 0.0),
         _num(plan.new) + _num(_select(old, spec, key, positives)),
+        epochs[0] * _loader_steps(regressor_data)
+        + (epochs[1] * _loader_steps(classifier_data) if classifier_data is not None else 0),
     )
