@@ -3,7 +3,7 @@
 A planar domain composes one feature set, chosen per run by the `features` config group
 (conf/features/): `operator`, the paper's (the robot, the carried object and the operator's
 own objects, raw), or `scene`, which also sees the rest of the scene, all in the target's
-frame. Aux signals are not features: they stay in the domain class.
+frame. Aux signals are not features: they live in aux.py.
 
 The *target* of a planar operator is its last object: NavigateTo(target), Pick(o) and
 Place(o, c) act on target, o and c. `scene` expresses everything in the target's frame and

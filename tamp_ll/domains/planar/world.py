@@ -19,7 +19,6 @@ import pymunk
 
 from tamp_ll.core.interfaces import DEFAULT_FEATURE_GROUP, Domain, PlanStep
 from tamp_ll.core.structs import (
-    Controller,
     GroundAtom,
     GroundOperator,
     LiftedAtom,
@@ -31,6 +30,7 @@ from tamp_ll.core.structs import (
     Type,
     Variable,
 )
+from tamp_ll.domains.planar import aux
 from tamp_ll.domains.planar import geometry as geo
 from tamp_ll.domains.planar.features import FeatureSpec, feature_set
 from tamp_ll.domains.planar.types import (  # noqa: F401 - the planar vocabulary, re-exported
@@ -40,9 +40,13 @@ from tamp_ll.domains.planar.types import (  # noqa: F401 - the planar vocabulary
     HAND_EMPTY_IDX,
     HELD,
     MOVABLE,
+    NAV_MARGIN,
+    NAVIGATE,
     OBSTACLE,
     PAYLOAD_DIM,
     PAYLOAD_NAMES,
+    PICK,
+    PLACE,
     RECT_FEATURES,
     ROBOT,
     ROBOT_FEATURES,
@@ -55,14 +59,6 @@ from tamp_ll.domains.planar.types import (  # noqa: F401 - the planar vocabulary
     corners_of,
     rect_pose,
 )
-
-# NavigateTo targets are normalized by the object's half-size plus the robot's full reach,
-# so that u, v in [-1, 1] span the same "reachable ring" for a book and for a shelf.
-NAV_MARGIN = geo.ROBOT_RADIUS + geo.GRIPPER_MAX_LENGTH
-
-NAVIGATE = Controller("NavigateTo", ("u", "v"), (-1.0, -1.0), (1.0, 1.0))
-PICK = Controller("Pick", ("extension", "theta"), (0.0, -math.pi), (1.0, math.pi))
-PLACE = Controller("Place", ("extension",), (0.0,), (1.0,))
 
 HAND_EMPTY = Predicate("HandEmpty", ())
 HOLDING = Predicate("Holding", (MOVABLE,))
@@ -512,93 +508,20 @@ class PlanarDomain(Domain):
     def aux_signals(
         self, state: State, ground_op: GroundOperator, params: np.ndarray
     ) -> np.ndarray:
-        """Intended geometric effects (7 for NavigateTo, 4 for Pick and Place)."""
-        params = ground_op.controller.clip(params)
-        name = ground_op.controller.name
-        if name == NAVIGATE.name:
-            obj = ground_op.objects[0]
-            vec = state[obj]
-            target = self.nav_target(state, obj, params)
-            target_local = geo.to_frame(target, vec[:2], float(vec[YAW]))
-            nearest = self.nav_reference(state, obj, target_local)
-            distance = float(np.linalg.norm(target_local - nearest))
-            return np.concatenate([[distance], nearest, target, target_local])
-        robot = state[ROBOT]
-        if name == PICK.name:
-            vec = state[ground_op.objects[0]]
-            tip = geo.gripper_tip(
-                float(robot[0]), float(robot[1]), float(robot[2]), float(params[0])
-            )
-            return np.concatenate([tip, geo.to_frame(tip, vec[:2], float(vec[YAW]))])
-        if name == PLACE.name:
-            obj, container = ground_op.objects
-            center = self.place_pose(state, obj, float(params[0]))[:2]
-            cvec = state[container]
-            return np.concatenate([center, geo.to_frame(center, cvec[:2], float(cvec[YAW]))])
-        raise ValueError(f"unknown controller {name}")
+        """Intended geometric effects (7 for NavigateTo, 4 for Pick and Place; aux.py)."""
+        return aux.aux_signals(self, state, ground_op, params)
 
     def aux_signals_batch(
         self, state: State, ground_op: GroundOperator, params: np.ndarray
     ) -> np.ndarray:
-        """`aux_signals` of many params at once: the mixture scores a batch of candidates."""
-        controller = ground_op.controller
-        params = np.clip(np.atleast_2d(params), controller.low_array, controller.high_array)
-        name = controller.name
-        if name == NAVIGATE.name:
-            obj = ground_op.objects[0]
-            vec = state[obj]
-            x, y, w, l, yaw = rect_pose(vec)
-            center, turn = np.array([x, y]), geo.rotation(yaw)
-            local = params[:, :2] * np.array([w / 2 + NAV_MARGIN, l / 2 + NAV_MARGIN])
-            target = center + local @ turn.T
-            target_local = (target - center) @ turn
-            nearest = np.stack([self.nav_reference(state, obj, t) for t in target_local])
-            distance = np.linalg.norm(target_local - nearest, axis=1)
-            return np.concatenate([distance[:, None], nearest, target, target_local], axis=1)
-        if name == PICK.name:
-            robot, vec = state[ROBOT], state[ground_op.objects[0]]
-            reach = geo.ROBOT_RADIUS + geo.GRIPPER_MAX_LENGTH * params[:, 0]
-            tip = robot[:2] + reach[:, None] * geo.heading(float(robot[2]))
-            local = (tip - vec[:2]) @ geo.rotation(float(vec[YAW]))
-            return np.concatenate([tip, local], axis=1)
-        if name == PLACE.name:
-            obj, container = ground_op.objects
-            robot = state[ROBOT]
-            shift = geo.GRIPPER_MAX_LENGTH * (params[:, 0] - float(robot[EXTENSION_IDX]))
-            center = state[obj][:2] + shift[:, None] * geo.heading(float(robot[2]))
-            cvec = state[container]
-            local = (center - cvec[:2]) @ geo.rotation(float(cvec[YAW]))
-            return np.concatenate([center, local], axis=1)
-        return super().aux_signals_batch(state, ground_op, params)
+        """`aux_signals` of many params at once, in one NumPy pass (aux.py)."""
+        batch = aux.aux_signals_batch(self, state, ground_op, params)
+        return super().aux_signals_batch(state, ground_op, params) if batch is None else batch
 
     def aux_distance(self, state: State, ground_op: GroundOperator, params: np.ndarray) -> float:
-        """One geometric label: how far the intended point is from its reference.
+        """One geometric label: how far the intended point is from its reference (aux.py)."""
+        return aux.aux_distance(self, state, ground_op, params)
 
-        NavigateTo: the target base position to the nearest point of the object (a cup's
-        handle edge, a tray's nearer pocket); Pick: the gripper tip to the object's nearest
-        boundary point; Place: the placed centre to the container's (its nearer pocket). The
-        "distance" ablation of the mixture weighting learns this single label.
-        """
-        params = ground_op.controller.clip(params)
-        name = ground_op.controller.name
-        if name == NAVIGATE.name:
-            return float(self.aux_signals(state, ground_op, params)[0])
-        if name == PICK.name:
-            obj = ground_op.objects[0]
-            robot = state[ROBOT]
-            point = geo.gripper_tip(
-                float(robot[0]), float(robot[1]), float(robot[2]), float(params[0])
-            )
-        elif name == PLACE.name:
-            obj = ground_op.objects[1]
-            point = self.place_pose(state, ground_op.objects[0], float(params[0]))[:2]
-        else:
-            return math.nan
-        vec = state[obj]
-        local = geo.to_frame(point, vec[:2], float(vec[YAW]))
-        return float(np.linalg.norm(local - self.nav_reference(state, obj, local)))
-
-    # ----- problem generation helpers -------------------------------------------------
     def sample_task(self, rng: np.random.Generator) -> Task:
         """Retry the domain's generator until it produces a valid layout (bounded)."""
         for _ in range(TASK_GENERATION_TRIES):
