@@ -20,7 +20,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
-from typing import Any
+from typing import Any, NoReturn
 
 import hydra
 from omegaconf import DictConfig, OmegaConf
@@ -317,6 +317,20 @@ def preflight(line: CommandLine) -> Preflight:
 
 
 # ----- running ------------------------------------------------------------------------------
+def exit_interrupted(message: str) -> NoReturn:
+    """Say `message` on stderr and end with exit code 130, skipping interpreter teardown.
+
+    Every file of the run is written and closed by now. Skipping teardown keeps native
+    libraries from running their finalizers in whatever order the collector finds their
+    objects after an interrupt (an interrupted planar run once ended in SIGABRT there).
+    """
+    print(message, file=sys.stderr)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    logging.shutdown()
+    os._exit(EXIT_INTERRUPTED)
+
+
 def run_job(cfg: DictConfig) -> Any:
     """Hydra's task function: run one job in its claimed directory, recording its status."""
     from hydra.core.hydra_config import HydraConfig
@@ -343,21 +357,19 @@ def run_job(cfg: DictConfig) -> Any:
     choices = {str(k): str(v) for k, v in options if not str(k).startswith("hydra")}
     ctx = RunContext(run_dir, held.run_id, int(cfg.seed), bool(cfg.resume), choices)
     install_signal_handlers()
+    interrupted: str | None = None
     try:
         summary = module.run(cfg, ctx)
     except RunInterrupted as exc:
         held.set_status("interrupted", message=str(exc))
         if multirun:
             raise KeyboardInterrupt(str(exc)) from exc
-        print(f"{exc}", file=sys.stderr)
-        sys.exit(EXIT_INTERRUPTED)
+        interrupted = str(exc)
     except KeyboardInterrupt:
-        message = f"interrupted; partial results in {run_dir}"
-        held.set_status("interrupted", message=message)
+        interrupted = f"interrupted; partial results in {run_dir}"
+        held.set_status("interrupted", message=interrupted)
         if multirun:
             raise
-        print(message, file=sys.stderr)
-        sys.exit(EXIT_INTERRUPTED)
     except (ValueError, OSError) as exc:
         # Configuration problems found at run time, corrupt files, a full disk: one line
         # on stderr; the traceback goes to the run's log.
@@ -376,6 +388,8 @@ def run_job(cfg: DictConfig) -> Any:
         raise
     finally:
         held.release()
+    if interrupted is not None:
+        exit_interrupted(interrupted)
     held.set_status("finished", finished=time.strftime("%Y-%m-%dT%H:%M:%S"))
     value = summary.get("solve_rate") if isinstance(summary, dict) else None
     return float(value) if isinstance(value, int | float) else None

@@ -60,7 +60,8 @@ def run_in_process(tmp: Path, *overrides: str) -> str:
 
     argv = [toy_search_path(tmp / "conf"), *TINY, f"aux_norm.cache_dir={tmp / 'cache'}",
             *overrides]  # fmt: skip
-    saved_argv, saved_term = list(sys.argv), signal.getsignal(signal.SIGTERM)
+    signals = (signal.SIGINT, signal.SIGTERM, signal.SIGALRM)  # run_job installs handlers
+    saved_argv, saved_handlers_ = list(sys.argv), {s: signal.getsignal(s) for s in signals}
     root = logging.getLogger()
     saved_handlers, saved_level = list(root.handlers), root.level
     reset_process_run_id()
@@ -68,7 +69,8 @@ def run_in_process(tmp: Path, *overrides: str) -> str:
         main(argv)
     finally:  # leave nothing of this run's Hydra state to later tests
         sys.argv = saved_argv
-        signal.signal(signal.SIGTERM, saved_term)
+        for signum, handler in saved_handlers_.items():
+            signal.signal(signum, handler)
         GlobalHydra.instance().clear()
         HydraConfig.instance().cfg = None
         torch.set_num_threads(1)
