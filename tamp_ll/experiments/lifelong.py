@@ -195,8 +195,9 @@ class StreamState:
     cumulative_samples: int = 0
     cumulative_solved: int = 0
     bank_file: str | None = None
-    train_s: float = 0.0
-    planning_s: float = 0.0
+    train_s: float = 0.0  # wall clock of the model updates
+    planning_s: float = 0.0  # the problems' own planning times, summed over workers
+    planning_wall_s: float = 0.0  # wall clock of planning (less than planning_s with workers)
     extra: dict[str, Any] = field(default_factory=dict)
 
 
@@ -453,6 +454,7 @@ def _plan_cycle(
     for index in todo:
         by_domain.setdefault(stream.domain_of(index), []).append(index)
     started = time.perf_counter()
+    last_commit = [started]  # the wall clock between commits is planning (and its start-up)
 
     def commit(outcome: ProblemOutcome) -> None:
         workspace.store.write(outcome.index, outcome.transitions)
@@ -476,6 +478,9 @@ def _plan_cycle(
         logger.log(record, step=outcome.index)
         state.problems_done = outcome.index + 1
         state.planning_s += outcome.record["timings"]["total_s"]
+        now = time.perf_counter()
+        state.planning_wall_s += now - last_commit[0]
+        last_commit[0] = now
         if ledger is not None:
             state.extra[COMPETENCE] = ledger.state()  # merged by plan_indices, saved with it
         workspace.save_state(state)
@@ -649,10 +654,13 @@ def write_outputs(run: Lifelong, state: StreamState) -> dict[str, Any]:
         "domain_order": [stream.names[i] for i in stream.order],
         "problems_per_domain": stream.problems_per_domain,
         "update_every": stream.update_every,
-        **summarize(records, state.planning_s + state.train_s),
+        # wall_time_s: planning and updates on the wall clock (with workers, planning_time_s
+        # sums the workers' problem times instead)
+        **summarize(records, state.planning_wall_s + state.train_s),
         "domains": per_domain,
         "total_train_s": state.train_s,
         "total_planning_s": state.planning_s,
+        "planning_wall_s": state.planning_wall_s,
         "num_updates": len(cycles),
         "gradient_steps": sum(c["gradient_steps"] for c in cycles),
         **ctx.identity,

@@ -131,7 +131,9 @@ def test_outputs_of_a_tiny_stream(reference):
     summary = json.loads((reference / "summary.json").read_text())
     assert summary["method"] == "mixture+replay" and summary["num_problems"] == 8
     assert set(summary["domains"]) == {"books", "boxes"} and summary["num_updates"] == 4
-    assert summary["wall_time_s"] == summary["total_planning_s"] + summary["total_train_s"] > 0
+    # wall clock: planning as it ran (one worker: its problems' times plus bookkeeping)
+    assert summary["wall_time_s"] == summary["planning_wall_s"] + summary["total_train_s"]
+    assert summary["planning_wall_s"] >= summary["total_planning_s"] > 0
     assert (reference / "lifelong.png").read_bytes()[:4] == b"\x89PNG"
     assert len(list((reference / "store").glob("problem-*.npz"))) == 8
     plans = jsonl(reference / "plans.jsonl")  # experiment=verify replays these
