@@ -61,6 +61,11 @@ EXECUTION_KEYS = (
     "offline.workers",
     "offline.cache_demonstrations",
 )
+# Settings added after results were committed, with the value that computes what jobs from
+# before them computed: a job at that value and a job without the key share a label.
+ADDED_SETTINGS: dict[str, Any] = {
+    "sampler.proposal_precheck": "auto",  # issue 17; `auto` is off for every planar domain
+}
 # Keys free to differ under one label (besides the seed): which samplers an offline job
 # evaluated does not change one sampler's result at its K.
 LABEL_FREE_KEYS = {"offline": ("offline.eval_samplers",)}
@@ -68,6 +73,14 @@ LABEL_FREE_KEYS = {"offline": ("offline.eval_samplers",)}
 
 class MixedConfigsError(ValueError):
     """Jobs under one label whose configs differ beyond the seed."""
+
+
+def _dotted(config: dict[str, Any], key: str) -> Any:
+    """The value at a dotted key, or None where the path is missing."""
+    node: Any = config
+    for part in key.split("."):
+        node = node.get(part) if isinstance(node, dict) else None
+    return node
 
 
 def _without(config: dict[str, Any], dotted: Iterable[str]) -> dict[str, Any]:
@@ -138,7 +151,13 @@ class Job:
         if self.config is None:
             return None
         free = ("seed", *EXECUTION_KEYS, *LABEL_FREE_KEYS.get(self.experiment, ()))
-        return _without(self.config, free)
+        at_default = [k for k, v in ADDED_SETTINGS.items() if _dotted(self.config, k) in (v, None)]
+        config = _without(self.config, (*free, *at_default))
+        for key in at_default:  # a section left empty by the removal is no difference either
+            *parents, _ = key.split(".")
+            if parents and _dotted(config, ".".join(parents)) == {}:
+                config = _without(config, [".".join(parents)])
+        return config
 
     @property
     def features_group(self) -> str:

@@ -27,7 +27,7 @@ def config(seed: int, **changes) -> dict:
         node = out
         *parents, last = dotted.split(".")
         for part in parents:
-            node = node[part]
+            node = node.setdefault(part, {})
         node[last] = value
     return out
 
@@ -188,6 +188,19 @@ def test_mixed_configs_under_one_label_are_refused_with_one_line(tmp_path, capsy
         assert err.rstrip().endswith("differ in model.replay_epochs")
     assert not (tmp_path / "study").exists()  # nothing written
     assert not (multirun / "lifelong.md").exists()
+
+
+def test_a_setting_added_later_at_its_old_behaviour_shares_the_label(tmp_path):
+    # sampler.proposal_precheck came after these jobs; `auto` computes what they computed
+    old = lifelong_multirun(tmp_path / "old")
+    lifelong_job(tmp_path / "new" / "0", "mixture+replay", 2, [50, 50], [1, 1],
+                 **{"sampler.proposal_precheck": "auto"})  # fmt: skip
+    found = results.discover([old, tmp_path / "new"])
+    assert sorted(r.seed for r in found.results if r.label == "mixture+replay") == [0, 1, 2]
+    lifelong_job(tmp_path / "on" / "0", "mixture+replay", 3, [50, 50], [1, 1],
+                 **{"sampler.proposal_precheck": True})  # fmt: skip
+    with pytest.raises(results.MixedConfigsError, match="differ in sampler.proposal_precheck"):
+        results.discover([old, tmp_path / "on"])
 
 
 def test_offline_jobs_may_split_the_samplers_but_not_the_protocol(tmp_path, capsys):

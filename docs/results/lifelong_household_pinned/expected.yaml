@@ -1,3 +1,6 @@
-# Household lifelong on the pinned hash seed (issues 17 and 20): operator against scene features.
+# Household lifelong on the pinned hash seed (issues 16, 17 and 20): the hand-crafted samplers
+# against mixture + replay with the paper's weighting, the outcome-aware one crediting the
+# returned plan (competence_plan), and the scene features; 300 / 30 epochs.
 jobs:
   - {labels: [handcrafted, mixture+replay, "mixture+replay [scene]"], seeds: [0, 1]}
+  - {labels: [mixture@competence_plan+replay], seeds: [0, 1]}
