@@ -76,6 +76,7 @@ class MethodCurves:
     order: tuple[str, ...]  # the first seed's domain order
     gradient_steps: tuple[int, ...] = ()  # per seed, over all updates (cycles.jsonl)
     training_s: tuple[float, ...] = ()  # per seed, the fits' wall time (cycles.jsonl)
+    domains: tuple[tuple[str, ...], ...] = ()  # per seed, each problem's domain
 
     @property
     def mean_x(self) -> np.ndarray:
@@ -144,6 +145,7 @@ def read_runs(
             tuple(runs[0][2]),
             tuple(f[0] for f in fits) if known else (),  # type: ignore[index]
             tuple(f[1] for f in fits) if known else (),  # type: ignore[index]
+            tuple(tuple(str(r.get("domain", "")) for r in recs) for _, recs, _ in runs),
         )
     return curves
 
@@ -201,6 +203,38 @@ def markdown_table(curves: dict[str, MethodCurves]) -> str:
             f"| {at} | {c.solved_at(least):.1f} | {solved:.1f} ± {solved_se:.1f} "
             f"| {total:,.0f} ± {total_se:,.0f} | {steps} | {seconds} |"
         )
+    return "\n".join(lines)
+
+
+def domain_markdown(curves: dict[str, MethodCurves]) -> str:
+    """Per domain (rows, in the first method's stream order) and method (columns): solved
+    share / samples per attempted problem, the method's seeds pooled."""
+    order: list[str] = []
+    for c in curves.values():
+        for seed_domains in c.domains:
+            order += [d for d in dict.fromkeys(seed_domains) if d not in order]
+    methods = list(curves)
+    lines = [
+        "| domain, solved / samples per attempted problem (seeds pooled) | "
+        + " | ".join(f"{m} ({len(curves[m].seeds)})" for m in methods)
+        + " |",
+        "|---|" + "---:|" * len(methods),
+    ]
+    for domain in [*order, None]:
+        cells = []
+        for method in methods:
+            c = curves[method]
+            if domain is None:
+                mask = np.ones_like(c.samples, dtype=bool)
+            else:
+                mask = np.array([[d == domain for d in row] for row in c.domains], dtype=bool)
+            if not mask.any():
+                cells.append("-")
+                continue
+            share = 100 * c.solved[mask].mean()
+            cells.append(f"{share:.0f}% / {c.samples[mask].mean():,.0f}")
+        name = "**all**" if domain is None else domain.removeprefix("household/")
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -278,6 +312,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     out = args.out or args.dirs[0]
     plot_methods(curves, out / "lifelong.png")
     table = markdown_table(curves)
+    if any(len(set(d for run in c.domains for d in run)) > 1 for c in curves.values()):
+        table += "\n\nPer domain:\n\n" + domain_markdown(curves)
     forgetting = forgetting_rows(found, seeds)
     if forgetting:
         table += "\n\nForgetting (`lifelong.forgetting_eval=true` runs):\n\n"

@@ -341,3 +341,22 @@ def test_the_lifelong_table_gives_the_ratio_to_uniform_and_the_training_work(tmp
     # mixture+replay 75 per problem against uniform's 150
     assert row.startswith("| mixture+replay | 2 | 75 ± 25 | 0.50x |")
     assert row.endswith("| 8 | 2 |")  # mean steps (12 + 5) / 2 = 8.5 -> "8"; seconds 1.75
+
+
+def test_the_per_domain_table_pools_seeds_by_each_problem_s_own_domain(tmp_path):
+    # two seeds whose streams visit the domains in opposite orders
+    root = tmp_path / "multirun"
+    for seed, domains, samples, solved in (
+        (0, ["books", "boxes"], [100, 300], [1, 0]),
+        (1, ["boxes", "books"], [200, 400], [1, 1]),
+    ):
+        folder = lifelong_job(root / str(seed), "uniform", seed, samples, solved)
+        records = [{"index": i, "domain": d, "num_samples": s, "solved": v}
+                   for i, (d, s, v) in enumerate(zip(domains, samples, solved, strict=True))]  # fmt: skip
+        (folder / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in records))
+    table = lifelong.domain_markdown(lifelong.read_runs(root)).splitlines()
+    assert table[2:] == [
+        "| books | 100% / 250 |",  # seed 0's first problem, seed 1's second
+        "| boxes | 50% / 250 |",
+        "| **all** | 75% / 250 |",
+    ]
