@@ -351,8 +351,10 @@ def test_the_per_domain_table_pools_seeds_by_each_problem_s_own_domain(tmp_path)
         (1, ["boxes", "books"], [200, 400], [1, 1]),
     ):
         folder = lifelong_job(root / str(seed), "uniform", seed, samples, solved)
-        records = [{"index": i, "domain": d, "num_samples": s, "solved": v}
-                   for i, (d, s, v) in enumerate(zip(domains, samples, solved, strict=True))]  # fmt: skip
+        rows = enumerate(zip(domains, samples, solved, strict=True))
+        records = [
+            {"index": i, "domain": d, "num_samples": s, "solved": v} for i, (d, s, v) in rows
+        ]
         (folder / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in records))
     table = lifelong.domain_markdown(lifelong.read_runs(root)).splitlines()
     assert table[2:] == [
