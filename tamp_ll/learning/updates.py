@@ -182,11 +182,9 @@ def fit_jobs(
     order = dispatch_order([job.expected_steps for job in jobs])
     # One fit per task (no auto-batching), handed out longest first.
     runner = Parallel(n_jobs=min(workers, len(jobs)), backend="loky", batch_size=1)
-    fitted = list(runner(delayed(_run_fit)(jobs[i], trainer, threads) for i in order))
-    results: list[tuple[nn.Module, int, float]] = [fitted[0]] * len(jobs)
-    for position, result in zip(order, fitted, strict=True):
-        results[position] = result
-    return results
+    fitted = runner(delayed(_run_fit)(jobs[i], trainer, threads) for i in order)
+    by_position = dict(zip(order, fitted, strict=True))
+    return [by_position[i] for i in range(len(jobs))]
 
 
 def _register(
