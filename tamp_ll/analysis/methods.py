@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import Any
+
 # The base samplers a learned method is measured against (lifelong: planar / household).
 BASELINES = ("uniform", "handcrafted")
 # One colour per sampler method, in every figure.
@@ -26,6 +29,18 @@ def method_color(method: str) -> str | None:
 
 
 DEFAULT_FEATURES = "operator"  # the paper's feature group: labels carry no suffix for it
+
+
+def features_label(features: Any) -> str:
+    """A `features` config node (or its group name) as a label: the group, with its settings
+    in brackets where any are set (`scene`, `scene[neighbors=0]`, `scene[summary=occupancy]`)."""
+    if not isinstance(features, Mapping):
+        return str(features or DEFAULT_FEATURES)
+    name = str(features.get("name", DEFAULT_FEATURES))
+    settings = sorted((k, v) for k, v in features.items() if k != "name")
+    if not settings:
+        return name
+    return name + "[" + ",".join(f"{k}={v}" for k, v in settings) + "]"
 
 
 def features_suffix(group: str) -> str:

@@ -35,7 +35,7 @@ from typing import Any
 
 import yaml
 
-from tamp_ll.analysis.methods import DEFAULT_FEATURES, features_suffix
+from tamp_ll.analysis.methods import DEFAULT_FEATURES, features_label, features_suffix
 
 EXPERIMENTS = ("lifelong", "offline")
 # What a job's folder keeps: its identity and status, and what the aggregators read.
@@ -163,8 +163,7 @@ class Job:
     def features_group(self) -> str:
         """The sampler feature group the job ran under (`operator`: the paper's, and jobs
         from before the group existed)."""
-        group = (self.config or {}).get("features") or {}
-        return str(group.get("name", DEFAULT_FEATURES)) if isinstance(group, dict) else str(group)
+        return features_label((self.config or {}).get("features") or DEFAULT_FEATURES)
 
     def results(self) -> list[Result]:
         """The labels this job fills: its method, or each evaluated sampler at its K."""

@@ -34,30 +34,62 @@ FEATURE_GROUP_SEPARATOR = ":"
 SCENE_FEATURE_GROUP = "scene"  # the scene-aware group every domain family may offer
 
 
-def parse_feature_spec(
-    spec: str | Mapping[str, Any], default_neighbors: int, default_radius: float
-) -> tuple[str, int, float]:
-    """(group, neighbors, radius) of a `features` config; ValueError names what is wrong.
+# How `scene` summarizes the objects around the target: the k nearest (padded, masked), or
+# an occupancy grid of the target's surroundings (planar only).
+NEAREST_SUMMARY = "nearest"
+OCCUPANCY_SUMMARY = "occupancy"
 
-    `scene` takes `neighbors` (k) and `radius` (the family's defaults otherwise); the default
-    group has no settings (its neighbors and radius are returned unused).
+
+@dataclass(frozen=True)
+class FeatureSpecSettings:
+    """A parsed `features` config node: its group and the `scene` summary's settings."""
+
+    group: str
+    neighbors: int
+    radius: float
+    summary: str = NEAREST_SUMMARY
+    cells: int = 0  # occupancy grid cells per side (summary=occupancy)
+
+
+def parse_feature_spec(
+    spec: str | Mapping[str, Any],
+    default_neighbors: int,
+    default_radius: float,
+    default_cells: int = 0,
+    summaries: Sequence[str] = (NEAREST_SUMMARY,),
+) -> FeatureSpecSettings:
+    """The settings of a `features` config; ValueError names what is wrong.
+
+    `scene` takes `neighbors` (k) and `radius` (the family's defaults otherwise), and, where
+    the family offers more than one, `summary` (one of `summaries`) and `cells`; the default
+    group has no settings (the defaults are returned unused).
     """
     settings = {"name": spec} if isinstance(spec, str) else dict(spec)
     group = settings.pop("name", None)
     groups = (DEFAULT_FEATURE_GROUP, SCENE_FEATURE_GROUP)
     if group not in groups:
         raise ValueError(f"unknown features group '{group}' (choose from: {', '.join(groups)})")
-    known = ("neighbors", "radius") if group == SCENE_FEATURE_GROUP else ()
+    known = ("neighbors", "radius", "summary", "cells") if group == SCENE_FEATURE_GROUP else ()
     unknown = sorted(set(settings) - set(known))
     if unknown:
         raise ValueError(f"features={group} has no setting {', '.join(unknown)}")
     neighbors = settings.get("neighbors", default_neighbors)
     radius = settings.get("radius", default_radius)
+    summary = settings.get("summary", NEAREST_SUMMARY)
+    cells = settings.get("cells", default_cells)
     if isinstance(neighbors, bool) or not isinstance(neighbors, int) or neighbors < 0:
         raise ValueError(f"features.neighbors must be an integer >= 0, got {neighbors!r}")
     if isinstance(radius, bool) or not isinstance(radius, int | float) or not radius >= 0:
         raise ValueError(f"features.radius must be a number >= 0, got {radius!r}")
-    return str(group), int(neighbors), float(radius)
+    if summary not in summaries:
+        raise ValueError(
+            f"features.summary must be one of {', '.join(summaries)} here, got {summary!r}"
+        )
+    if summary == OCCUPANCY_SUMMARY and (
+        isinstance(cells, bool) or not isinstance(cells, int) or cells < 1
+    ):
+        raise ValueError(f"features.cells must be an integer >= 1, got {cells!r}")
+    return FeatureSpecSettings(str(group), int(neighbors), float(radius), str(summary), int(cells))
 
 
 # Draws one sampler call may reject before it gives up and returns its last draw: the

@@ -37,9 +37,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
-from tamp_ll.analysis.methods import DEFAULT_FEATURES, features_suffix
+from tamp_ll.analysis.methods import DEFAULT_FEATURES, features_label, features_suffix
 from tamp_ll.config.loading import ConfigError, load_option
 from tamp_ll.core.io import atomic_path, outputs_line, write_json_atomic
 from tamp_ll.core.keys import controller_key
@@ -648,7 +648,7 @@ def write_outputs(run: Lifelong, state: StreamState) -> dict[str, Any]:
             per_domain[name] = summarize(rows)
     summary = {
         "experiment": "lifelong",
-        "method": method_label(ctx.choices),
+        "method": method_label(ctx.choices, _features_node(run.cfg)),
         "sampler": ctx.choices.get("sampler"),
         "strategy": ctx.choices.get("strategy"),
         "domain_order": [stream.names[i] for i in stream.order],
@@ -692,9 +692,16 @@ def write_outputs(run: Lifelong, state: StreamState) -> dict[str, Any]:
     return summary
 
 
-def method_label(choices: dict[str, str]) -> str:
+def _features_node(cfg: DictConfig) -> Any:
+    """The resolved `features` config node, if the run has one."""
+    node = cfg.get("features")
+    return None if node is None else OmegaConf.to_container(node, resolve=True)
+
+
+def method_label(choices: dict[str, str], features: Any = None) -> str:
     """`sampler+strategy` (uniform learns nothing: just `uniform`), with ` [scene]` under a
-    feature group other than the paper's."""
+    feature group other than the paper's (` [scene[summary=occupancy]]` with settings:
+    `features` is the resolved `features` config node, else the group's choice is used)."""
     sampler = choices.get("sampler", "sampler")
     weighting = choices.get("sampler/weighting")
     if weighting and weighting != "geometric":
@@ -702,7 +709,8 @@ def method_label(choices: dict[str, str]) -> str:
     if sampler in ("uniform", "handcrafted"):
         return sampler
     method = f"{sampler}+{choices.get('strategy', 'strategy')}"
-    return method + features_suffix(choices.get("features", DEFAULT_FEATURES))
+    group = choices.get("features", DEFAULT_FEATURES) if features is None else features
+    return method + features_suffix(features_label(group))
 
 
 def forgetting_summary(lines: list[dict[str, Any]]) -> dict[str, Any]:

@@ -224,18 +224,30 @@ def test_feature_groups_are_separate_rows_never_mixed(tmp_path):
     run = json.loads((scene / "run.json").read_text())
     run["config"]["features"] = {"name": "scene"}
     (scene / "run.json").write_text(json.dumps(run))
-    table = offline_study.read_study([tmp_path / "a", tmp_path / "b"])
+    # The scene group's settings make rows of their own (the occupancy summary, issue 17).
+    occupancy = offline_job(tmp_path / "c" / "0", 50, 0, {"mixture": 1200})
+    run = json.loads((occupancy / "run.json").read_text())
+    run["config"]["features"] = {"name": "scene", "summary": "occupancy"}
+    (occupancy / "run.json").write_text(json.dumps(run))
+    folders = [tmp_path / "a", tmp_path / "b", tmp_path / "c"]
+    table = offline_study.read_study(folders)
     assert {name: cells[50].samples for name, cells in table.items()} == {
         "uniform": 3000.0, "mixture": 1000.0, "mixture [scene]": 1400.0,
+        "mixture [scene[summary=occupancy]]": 1200.0,
     }  # fmt: skip
-    found = results.discover([tmp_path / "a", tmp_path / "b"])
+    found = results.discover(folders)
     assert {r.label for r in found.results} == {
         "uniform K=50",
         "mixture K=50",
         "mixture [scene] K=50",
+        "mixture [scene[summary=occupancy]] K=50",
     }
     names = {job.folder_name().rsplit("_", 2)[0] for job in found.jobs}
-    assert names == {"offline_suite_2d_k50", "offline_suite_2d_k50_scene"}
+    assert names == {
+        "offline_suite_2d_k50",
+        "offline_suite_2d_k50_scene",
+        "offline_suite_2d_k50_scene_summary_occupancy_",
+    }
 
 
 def test_large_files_are_kept_gzipped_and_read_back(tmp_path, monkeypatch):
@@ -326,6 +338,11 @@ def test_lifelong_method_labels_name_the_weighting_and_a_non_default_feature_gro
     assert method_label({**base, "features": "scene"}) == "mixture+replay [scene]"
     assert method_label({**base, "sampler/weighting": "competence"}) == "mixture@competence+replay"
     assert method_label({"sampler": "uniform", "features": "scene"}) == "uniform"
+    # The resolved `features` node wins over the choice, and its settings enter the label.
+    occupancy = {"name": "scene", "summary": "occupancy"}
+    label = method_label({**base, "features": "scene"}, occupancy)
+    assert label == "mixture+replay [scene[summary=occupancy]]"
+    assert method_label(base, {"name": "operator"}) == "mixture+replay"
 
 
 def test_the_lifelong_table_gives_the_ratio_to_uniform_and_the_training_work(tmp_path):

@@ -400,7 +400,7 @@ def feature_set(spec: FeatureSpec) -> FeatureSet:
     `scene` takes `neighbors` (k) and `radius` (SceneFeatures' defaults otherwise);
     `operator` has no settings.
     """
-    group, neighbors, radius = parse_feature_spec(spec, SCENE_NEIGHBORS, SCENE_RADIUS)
-    if group == OPERATOR:
+    settings = parse_feature_spec(spec, SCENE_NEIGHBORS, SCENE_RADIUS)
+    if settings.group == OPERATOR:
         return OperatorFeatures()
-    return SceneFeatures(neighbors, radius)
+    return SceneFeatures(settings.neighbors, settings.radius)

@@ -14,8 +14,9 @@ cache candidates and their scores per feature vector; core/interfaces.py).
 
 The rest of the scene is a fixed-size, permutation-invariant summary: the SCENE_NEIGHBORS
 objects nearest the target's centre (in its frame, padded, with a mask) among those within
-SCENE_RADIUS of its outline. docs/architecture.md ("Feature groups") says why this summary
-and these sizes.
+SCENE_RADIUS of its outline, or (`summary=occupancy`) an occupancy grid of the container's
+interior (its free space). docs/architecture.md ("Feature groups") says why these
+summaries and sizes.
 """
 
 from __future__ import annotations
@@ -30,6 +31,8 @@ import numpy as np
 from tamp_ll.core.interfaces import (
     DEFAULT_FEATURE_GROUP,
     FEATURE_GROUP_SEPARATOR,
+    NEAREST_SUMMARY,
+    OCCUPANCY_SUMMARY,
     SCENE_FEATURE_GROUP,
     parse_feature_spec,
 )
@@ -71,6 +74,13 @@ SCENE_RADIUS = (geo.ROBOT_RADIUS + geo.GRIPPER_MAX_LENGTH) + geo.ROBOT_RADIUS
 SCENE_NEIGHBORS = 4
 # A region slot per pocket: a tray has two, every other container one (its interior).
 SCENE_REGIONS = 2
+# The occupancy alternative (`+features.summary=occupancy`): the container's free space as a
+# cells x cells grid over its interior, in its own frame; each cell holds the share of its
+# OCCUPANCY_SUBSAMPLES^2 points covered by another object. 8 x 8 over a shelf of at most
+# 5 x 10 makes cells of at most 0.63 x 1.25, and 4 x 4 points per cell resolve a 0.5-wide
+# book's edge to about 0.16.
+OCCUPANCY_CELLS = 8
+OCCUPANCY_SUBSAMPLES = 4
 SCENE_CACHE = "planar_scene_features"  # state.cache key: features per operator objects
 POSE_NAMES = ("x", "y", "cos", "sin")  # a pose in the target's frame
 SHAPE_NAMES = ("w", "l")
@@ -156,15 +166,20 @@ def payload_features(domain: PlanarDomain, state: State) -> np.ndarray:
 @dataclass(frozen=True)
 class SceneFeatures:
     """Everything in the target's frame: robot, payload, other arguments, the container's
-    regions and the nearest other objects (module docstring)."""
+    regions and a summary of the other objects (module docstring)."""
 
     neighbors: int = SCENE_NEIGHBORS
     radius: float = SCENE_RADIUS
+    summary: str = NEAREST_SUMMARY  # nearest | occupancy
+    cells: int = OCCUPANCY_CELLS  # summary=occupancy: grid cells per side
 
     @property
     def group(self) -> str:
-        """`scene`, with its settings where they are not the defaults (`scene[k=8,r=2]`), so
-        a bank's feature names also say which settings its models read."""
+        """`scene`, with its settings where they are not the defaults (`scene[k=8,r=2]`,
+        `scene[occupancy=8]`), so a bank's feature names also say which settings its models
+        read."""
+        if self.summary == OCCUPANCY_SUMMARY:
+            return f"{SCENE}[occupancy={self.cells}]"
         if (self.neighbors, self.radius) == (SCENE_NEIGHBORS, SCENE_RADIUS):
             return SCENE
         return f"{SCENE}[k={self.neighbors},r={self.radius:g}]"
@@ -180,8 +195,11 @@ class SceneFeatures:
         names += [f"container.{n}" for n in ("present", "is_target", *POSE_NAMES, *SHAPE_NAMES)]
         for j in range(SCENE_REGIONS):
             names += [f"region{j}.{n}" for n in REGION_NAMES]
-        for j in range(self.neighbors):
-            names += [f"near{j}.{n}" for n in NEIGHBOR_NAMES]
+        if self.summary == OCCUPANCY_SUMMARY:
+            names += [f"occ{i}_{j}" for i in range(self.cells) for j in range(self.cells)]
+        else:
+            for j in range(self.neighbors):
+                names += [f"near{j}.{n}" for n in NEIGHBOR_NAMES]
         prefix = self.group + FEATURE_GROUP_SEPARATOR
         return tuple(prefix + n for n in names)
 
@@ -236,6 +254,9 @@ class SceneFeatures:
         skip = {row_of[o] for o in (target_obj, held, container, *objects) if o in row_of}
         others = np.array([i for i in range(len(entities)) if i not in skip], dtype=int)
         half_size = np.array([target[W], target[L]]) / 2
+        if self.summary == OCCUPANCY_SUMMARY:
+            parts.append(self._container_occupancy(state, container, table, row_of, held))
+            return np.concatenate([np.asarray(p, dtype=float).ravel() for p in parts])
         gaps = rect_distance(local[others], half_size) - 0.5 * np.hypot(
             table[others, W], table[others, L]
         )
@@ -286,6 +307,46 @@ class SceneFeatures:
             block[: len(order), -1] = 1.0
         return block.ravel()
 
+    def _container_occupancy(
+        self,
+        state: State,
+        container: Object | None,
+        table: np.ndarray,
+        row_of: dict[Object, int],
+        held: Object | None,
+    ) -> np.ndarray:
+        """The occupancy grid of the container's interior by every object but the container
+        and the carried one, in the container's frame; zeros without a container."""
+        if container is None:
+            return np.zeros(self.cells * self.cells)
+        cvec = state[container]
+        skip = {row_of[o] for o in (container, held) if o in row_of}
+        rows = np.array([i for i in range(len(table)) if i not in skip], dtype=int)
+        local = to_target_frame(table[rows, :2], cvec)
+        turn = table[rows, YAW] - float(cvec[YAW])
+        rects = np.column_stack([local, np.cos(turn), np.sin(turn), table[rows][:, [W, L]]])
+        return self.occupancy_block(rects, np.array([cvec[W], cvec[L]]) / 2)
+
+    def occupancy_block(self, rects: np.ndarray, half_size: np.ndarray) -> np.ndarray:
+        """The occupancy grid (row-major: local x, then y) of rectangles `rects` ([x, y, cos,
+        sin, w, l] in a container's frame) over the container's interior (half sizes
+        `half_size`): each cell's share of covered sample points.
+
+        Order-free by construction, and an object wholly outside the interior adds nothing.
+        """
+        side = self.cells * OCCUPANCY_SUBSAMPLES
+        ticks = (np.arange(side) + 0.5) / side * 2.0 - 1.0  # sample points in (-1, 1)
+        px, py = np.meshgrid(ticks * half_size[0], ticks * half_size[1], indexing="ij")
+        points = np.column_stack([px.ravel(), py.ravel()])
+        covered = np.zeros(len(points), dtype=bool)
+        for x, y, c, s, w, l in rects:
+            dx, dy = points[:, 0] - x, points[:, 1] - y
+            # The point in the rectangle's own frame: R(turn)^T (p - centre).
+            u, v = c * dx + s * dy, -s * dx + c * dy
+            covered |= (np.abs(u) <= w / 2) & (np.abs(v) <= l / 2)
+        grid = covered.reshape(self.cells, OCCUPANCY_SUBSAMPLES, self.cells, OCCUPANCY_SUBSAMPLES)
+        return grid.mean(axis=(1, 3)).ravel()
+
 
 def rect_distance(points: np.ndarray, half_size: np.ndarray) -> np.ndarray:
     """Signed distance of points (n, 2) in a rectangle's frame to it (negative inside)."""
@@ -317,10 +378,17 @@ FeatureSpec = str | Mapping[str, Any]
 def feature_set(spec: FeatureSpec) -> FeatureSet:
     """The planar feature set of a `features` config node (or just its group name).
 
-    `scene` takes `neighbors` (k) and `radius` (SceneFeatures' defaults otherwise), e.g.
-    `+features.neighbors=8`; `operator` has no settings.
+    `scene` takes `neighbors` (k), `radius`, `summary` (nearest | occupancy) and `cells`
+    (SceneFeatures' defaults otherwise), e.g. `+features.neighbors=8`; `operator` has no
+    settings.
     """
-    group, neighbors, radius = parse_feature_spec(spec, SCENE_NEIGHBORS, SCENE_RADIUS)
-    if group == OPERATOR:
+    settings = parse_feature_spec(
+        spec,
+        SCENE_NEIGHBORS,
+        SCENE_RADIUS,
+        OCCUPANCY_CELLS,
+        summaries=(NEAREST_SUMMARY, OCCUPANCY_SUMMARY),
+    )
+    if settings.group == OPERATOR:
         return OperatorFeatures()
-    return SceneFeatures(neighbors, radius)
+    return SceneFeatures(settings.neighbors, settings.radius, settings.summary, settings.cells)

@@ -224,3 +224,70 @@ def test_bad_feature_groups_exit_2_with_one_line(overrides, fragment, tmp_path, 
     lines = capsys.readouterr().err.strip().splitlines()
     assert info.value.code == 2 and len(lines) == 1 and fragment in lines[0], lines
     assert not (tmp_path / "run").exists()
+
+
+# ----- the occupancy alternative (`+features.summary=occupancy`) -------------------------
+OCCUPANCY = {"name": "scene", "summary": "occupancy"}
+
+
+def occupancy_grid(domain, state, ground_op):
+    """The container occupancy grid of a ground operator's features, cells x cells."""
+    x = domain.features(state, ground_op.objects)
+    cells = domain.feature_set.cells
+    return x[-cells * cells :].reshape(cells, cells)
+
+
+def test_occupancy_grids_the_shelf_interior_in_its_own_frame():
+    domain = load_domain("books", features=OCCUPANCY)
+    assert domain.feature_group == "scene[occupancy=8]"
+    place = PLACE.ground([BOOK0, SHELF0])
+    names = domain.feature_names(place)
+    assert names[-1] == "scene[occupancy=8]:occ7_7" and len(names) == len(
+        domain.features(shelf_state(), place.objects)
+    )
+    grid = occupancy_grid(domain, shelf_state(), place)
+    # book1 (0.8 x 1.2, turned like the shelf) sits 1 along the shelf's local x: it covers
+    # x in [0.6, 1.4] (cells 4 and 5 of 0.5, 3 of 4 sample points each) and y in
+    # [-0.6, 0.6] (cells 3 and 4 of 0.75, 3 of 4 each). The carried book0 is left out.
+    want = np.zeros((8, 8))
+    want[5:7, 3:5] = 0.75 * 0.75
+    np.testing.assert_allclose(grid, want)
+    # NavigateTo(book1) sees the same shelf grid: the nearest container, in its own frame.
+    np.testing.assert_allclose(occupancy_grid(domain, shelf_state(), NAV.ground([BOOK1])), want)
+
+
+def test_occupancy_ignores_object_order_and_objects_outside_the_interior():
+    summary = feats.SceneFeatures(summary="occupancy")
+    rng = np.random.default_rng(5)
+    angles = rng.uniform(-math.pi, math.pi, 5)
+    rects = np.column_stack(
+        [rng.uniform(-2, 2, (5, 2)), np.cos(angles), np.sin(angles), rng.uniform(0.3, 1, (5, 2))]
+    )
+    half = np.array([2.0, 3.0])
+    grid = summary.occupancy_block(rects, half)
+    assert 0.0 < grid.sum() and grid.max() <= 1.0
+    for _ in range(3):
+        np.testing.assert_array_equal(summary.occupancy_block(rects[rng.permutation(5)], half), grid)
+    outside = np.array([[9.0, 9.0, 1.0, 0.0, 1.0, 1.0]])
+    np.testing.assert_array_equal(summary.occupancy_block(np.vstack([rects, outside]), half), grid)
+    # A far obstacle in the room's corner changes no feature of Place(book0, shelf).
+    domain = load_domain("books", features=OCCUPANCY)
+    place = PLACE.ground([BOOK0, SHELF0])
+    far = {Object("obstacle0", OBSTACLE): rect(0.5, 19.5, 0.5, 0.5, 0.0)}
+    np.testing.assert_array_equal(
+        domain.features(shelf_state(far), place.objects),
+        domain.features(shelf_state(), place.objects),
+    )
+
+
+def test_occupancy_banks_are_refused_under_the_nearest_summary_and_bad_settings_fail():
+    bank = scene_bank()
+    with pytest.raises(CheckpointError, match=r"this run uses features=scene\[occupancy=8\]"):
+        bank.check_compatible(load_domain("books", features=OCCUPANCY))
+    with pytest.raises(ValueError, match="features.summary must be one of nearest, occupancy"):
+        load_domain("books", features={"name": "scene", "summary": "grid"})
+    with pytest.raises(ValueError, match="features.cells must be an integer >= 1"):
+        load_domain("books", features={**OCCUPANCY, "cells": 0})
+    # Household offers only the nearest-objects summary.
+    with pytest.raises(ValueError, match="features.summary must be one of nearest here"):
+        load_domain("household/polishing_furniture", features=OCCUPANCY)
