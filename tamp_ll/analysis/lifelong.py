@@ -77,6 +77,7 @@ class MethodCurves:
     gradient_steps: tuple[int, ...] = ()  # per seed, over all updates (cycles.jsonl)
     training_s: tuple[float, ...] = ()  # per seed, the fits' wall time (cycles.jsonl)
     domains: tuple[tuple[str, ...], ...] = ()  # per seed, each problem's domain
+    cycles: tuple[tuple[int, ...], ...] = ()  # per seed, each problem's cycle (update interval)
 
     @property
     def mean_x(self) -> np.ndarray:
@@ -146,6 +147,7 @@ def read_runs(
             tuple(f[0] for f in fits) if known else (),  # type: ignore[index]
             tuple(f[1] for f in fits) if known else (),  # type: ignore[index]
             tuple(tuple(str(r.get("domain", "")) for r in recs) for _, recs, _ in runs),
+            tuple(tuple(int(r.get("cycle", 0)) for r in recs) for _, recs, _ in runs),
         )
     return curves
 
@@ -238,6 +240,40 @@ def domain_markdown(curves: dict[str, MethodCurves]) -> str:
     return "\n".join(lines)
 
 
+def block_positions(domains: Sequence[str], cycles: Sequence[int]) -> list[int]:
+    """Each problem's cycle counted from its domain's first cycle in the stream (0: planned
+    before any update saw that domain's data)."""
+    first: dict[str, int] = {}
+    return [c - first.setdefault(d, c) for d, c in zip(domains, cycles, strict=True)]
+
+
+def cycle_markdown(curves: dict[str, MethodCurves]) -> str:
+    """Per method (rows) and cycle of a domain's block (columns, 1 = before any update on
+    that domain): samples per attempted problem, domains and seeds pooled. The first column
+    is where a new domain meets only models of the earlier ones."""
+    positions = {
+        m: np.array([block_positions(d, c) for d, c in zip(cv.domains, cv.cycles, strict=True)])
+        for m, cv in curves.items()
+        if cv.cycles and len(cv.cycles) == len(cv.domains)
+    }
+    if not positions:
+        return ""
+    width = 1 + max(int(p.max()) for p in positions.values())
+    lines = [
+        "| method, samples per attempted problem by cycle of the domain's block | "
+        + " | ".join(str(i + 1) for i in range(width))
+        + " |",
+        "|---|" + "---:|" * width,
+    ]
+    for method, pos in positions.items():
+        samples = curves[method].samples
+        cells = [
+            f"{samples[pos == i].mean():,.0f}" if (pos == i).any() else "-" for i in range(width)
+        ]
+        lines.append(f"| {method} ({len(curves[method].seeds)}) | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def forgetting_rows(
     source: Path | Sequence[Path] | Discovery, seeds: Sequence[int] | None = None
 ) -> dict[str, list[dict[str, float]]]:
@@ -314,6 +350,9 @@ def main(argv: Sequence[str] | None = None) -> None:
     table = markdown_table(curves)
     if any(len(set(d for run in c.domains for d in run)) > 1 for c in curves.values()):
         table += "\n\nPer domain:\n\n" + domain_markdown(curves)
+        by_cycle = cycle_markdown(curves)
+        if by_cycle:
+            table += "\n\nBy cycle of each domain's block:\n\n" + by_cycle
     forgetting = forgetting_rows(found, seeds)
     if forgetting:
         table += "\n\nForgetting (`lifelong.forgetting_eval=true` runs):\n\n"

@@ -379,3 +379,22 @@ def test_the_per_domain_table_pools_seeds_by_each_problem_s_own_domain(tmp_path)
         "| boxes | 50% / 250 |",
         "| **all** | 75% / 250 |",
     ]
+
+
+def test_the_cycle_table_counts_cycles_from_each_domain_s_first(tmp_path):
+    # seed 0: books in cycles 0-1, boxes in cycles 2-3; seed 1: boxes first
+    root = tmp_path / "multirun"
+    for seed, domains, samples in (
+        (0, ["books", "books", "boxes", "boxes"], [100, 200, 300, 400]),
+        (1, ["boxes", "boxes", "books", "books"], [500, 600, 700, 800]),
+    ):
+        folder = lifelong_job(root / str(seed), "uniform", seed, samples, [1, 1, 1, 1])
+        records = [
+            {"index": i, "cycle": i, "domain": d, "num_samples": s, "solved": 1}
+            for i, (d, s) in enumerate(zip(domains, samples, strict=True))
+        ]
+        (folder / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in records))
+    assert lifelong.block_positions(["a", "a", "b", "b", "b"], [3, 4, 5, 6, 7]) == [0, 1, 0, 1, 2]
+    table = lifelong.cycle_markdown(lifelong.read_runs(root)).splitlines()
+    # cycle 1 of a block: 100, 300, 500, 700 -> 400; cycle 2: 200, 400, 600, 800 -> 500
+    assert table[0].endswith("| 1 | 2 |") and table[2] == "| uniform (2) | 400 | 500 |"
