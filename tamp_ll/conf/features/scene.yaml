@@ -6,4 +6,6 @@
 # A bank trained under one group is refused under the other.
 name: scene
 # Settings (SceneFeatures' defaults otherwise): +features.neighbors=<k> (nearest objects
-# summarized), +features.radius=<r> (how far from the target's outline they may be).
+# summarized), +features.radius=<r> (how far from the target's outline they may be);
+# planar only: +features.summary=occupancy (the container's interior as an occupancy grid
+# instead of the nearest objects) and +features.cells=<n> (its cells per side, 8).

@@ -338,12 +338,11 @@ class SceneFeatures:
         ticks = (np.arange(side) + 0.5) / side * 2.0 - 1.0  # sample points in (-1, 1)
         px, py = np.meshgrid(ticks * half_size[0], ticks * half_size[1], indexing="ij")
         points = np.column_stack([px.ravel(), py.ravel()])
-        covered = np.zeros(len(points), dtype=bool)
-        for x, y, c, s, w, l in rects:
-            dx, dy = points[:, 0] - x, points[:, 1] - y
-            # The point in the rectangle's own frame: R(turn)^T (p - centre).
-            u, v = c * dx + s * dy, -s * dx + c * dy
-            covered |= (np.abs(u) <= w / 2) & (np.abs(v) <= l / 2)
+        x, y, c, s, w, l = (rects[:, [i]] for i in range(6))  # each (n, 1)
+        dx, dy = points[:, 0] - x, points[:, 1] - y  # (n, points)
+        # Each point in each rectangle's own frame: R(turn)^T (p - centre).
+        u, v = c * dx + s * dy, -s * dx + c * dy
+        covered = ((np.abs(u) <= w / 2) & (np.abs(v) <= l / 2)).any(axis=0)
         grid = covered.reshape(self.cells, OCCUPANCY_SUBSAMPLES, self.cells, OCCUPANCY_SUBSAMPLES)
         return grid.mean(axis=(1, 3)).ravel()
 
