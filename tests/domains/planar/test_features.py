@@ -267,7 +267,9 @@ def test_occupancy_ignores_object_order_and_objects_outside_the_interior():
     grid = summary.occupancy_block(rects, half)
     assert 0.0 < grid.sum() and grid.max() <= 1.0
     for _ in range(3):
-        np.testing.assert_array_equal(summary.occupancy_block(rects[rng.permutation(5)], half), grid)
+        np.testing.assert_array_equal(
+            summary.occupancy_block(rects[rng.permutation(5)], half), grid
+        )
     outside = np.array([[9.0, 9.0, 1.0, 0.0, 1.0, 1.0]])
     np.testing.assert_array_equal(summary.occupancy_block(np.vstack([rects, outside]), half), grid)
     # A far obstacle in the room's corner changes no feature of Place(book0, shelf).
