@@ -34,8 +34,8 @@ FEATURE_GROUP_SEPARATOR = ":"
 SCENE_FEATURE_GROUP = "scene"  # the scene-aware group every domain family may offer
 
 
-# How `scene` summarizes the objects around the target: the k nearest (padded, masked), or
-# an occupancy grid of the target's surroundings (planar only).
+# How `scene` summarizes the other objects: the k nearest the target (padded, masked), or
+# an occupancy grid of the container's interior (planar only).
 NEAREST_SUMMARY = "nearest"
 OCCUPANCY_SUMMARY = "occupancy"
 
@@ -85,10 +85,14 @@ def parse_feature_spec(
         raise ValueError(
             f"features.summary must be one of {', '.join(summaries)} here, got {summary!r}"
         )
-    if summary == OCCUPANCY_SUMMARY and (
-        isinstance(cells, bool) or not isinstance(cells, int) or cells < 1
-    ):
-        raise ValueError(f"features.cells must be an integer >= 1, got {cells!r}")
+    if summary == OCCUPANCY_SUMMARY:
+        if isinstance(cells, bool) or not isinstance(cells, int) or cells < 1:
+            raise ValueError(f"features.cells must be an integer >= 1, got {cells!r}")
+        unused = sorted({"neighbors", "radius"} & set(settings))
+        if unused:  # they shape only the nearest summary
+            raise ValueError(f"features.{unused[0]} has no effect with features.summary=occupancy")
+    elif "cells" in settings:
+        raise ValueError("features.cells needs features.summary=occupancy")
     return FeatureSpecSettings(str(group), int(neighbors), float(radius), str(summary), int(cells))
 
 

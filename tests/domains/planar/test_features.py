@@ -290,6 +290,13 @@ def test_occupancy_banks_are_refused_under_the_nearest_summary_and_bad_settings_
         load_domain("books", features={"name": "scene", "summary": "grid"})
     with pytest.raises(ValueError, match="features.cells must be an integer >= 1"):
         load_domain("books", features={**OCCUPANCY, "cells": 0})
+    with pytest.raises(ValueError, match="features.neighbors has no effect with features.summ"):
+        load_domain("books", features={**OCCUPANCY, "neighbors": 8})
+    with pytest.raises(ValueError, match="features.cells needs features.summary=occupancy"):
+        load_domain("books", features={"name": "scene", "cells": 4})
+    assert load_domain("books", features={**OCCUPANCY, "cells": 4}).feature_group == (
+        "scene[occupancy=4]"
+    )
     # Household offers only the nearest-objects summary.
     with pytest.raises(ValueError, match="features.summary must be one of nearest here"):
         load_domain("household/polishing_furniture", features=OCCUPANCY)
