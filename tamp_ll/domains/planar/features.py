@@ -251,12 +251,12 @@ class SceneFeatures:
             candidates = np.flatnonzero(is_container)
             container = entities[candidates[np.argmin(np.hypot(*local[candidates].T))]]
         parts.append(self._container_block(domain, state, container, target_obj, poses, row_of))
-        skip = {row_of[o] for o in (target_obj, held, container, *objects) if o in row_of}
-        others = np.array([i for i in range(len(entities)) if i not in skip], dtype=int)
-        half_size = np.array([target[W], target[L]]) / 2
         if self.summary == OCCUPANCY_SUMMARY:
             parts.append(self._container_occupancy(state, container, table, row_of, held))
             return np.concatenate([np.asarray(p, dtype=float).ravel() for p in parts])
+        skip = {row_of[o] for o in (target_obj, held, container, *objects) if o in row_of}
+        others = np.array([i for i in range(len(entities)) if i not in skip], dtype=int)
+        half_size = np.array([target[W], target[L]]) / 2
         gaps = rect_distance(local[others], half_size) - 0.5 * np.hypot(
             table[others, W], table[others, L]
         )
