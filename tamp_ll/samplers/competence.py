@@ -29,6 +29,7 @@ from tamp_ll.samplers.weighting import GeometricWeighting, MixtureCall, Weightin
 OUTCOMES = ("pass", "plan", "mix")
 RULES = ("thompson", "ucb")
 AT_UPDATE = ("reset", "decay", "keep")
+PLAN_COST_AT = ("call", "end")
 PASS_OK, PASS_FAIL, PLAN_OK, PLAN_FAIL = range(4)  # the entries of one evidence row
 
 Evidence = dict[str, list[float]]  # entry key -> [passed, failed, in plan, not in plan]
@@ -65,6 +66,11 @@ class CompetenceWeighting(Weighting):
     the call's candidate. `at_update`: what a model update does to the evidence of the
     models it changed (`reset`, `decay` by `decay`, `keep`). With `count_cost` a call of c
     samples counts c trials (its internal tries are failures): rates per sample, like B.
+    `plan_cost_at`: when those internal tries count against the plan outcome: at the call
+    (`call`), or with the plan credit when the problem ends (`end`). With `call` a costly
+    component (the hand-crafted base) loses plan rate during a problem while the others'
+    plan evidence waits for the problem's end, which biases the first problems of a new
+    operator against it; `end` lets every plan outcome arrive at once.
     """
 
     aux = "geometric"  # the same tables as the paper's mixture (one bank serves both)
@@ -83,11 +89,13 @@ class CompetenceWeighting(Weighting):
         decay: float = 0.5,
         merge_every: int = 10,
         count_cost: bool = True,
+        plan_cost_at: str = "call",
     ) -> None:
         for name, value, options in (
             ("outcome", outcome, OUTCOMES),
             ("rule", rule, RULES),
             ("at_update", at_update, AT_UPDATE),
+            ("plan_cost_at", plan_cost_at, PLAN_COST_AT),
         ):
             if value not in options:
                 choices = ", ".join(options)
@@ -112,6 +120,7 @@ class CompetenceWeighting(Weighting):
             if not isinstance(flag, bool):
                 raise ValueError(f"sampler.weighting.{name} must be true or false, got {flag!r}")
         self.count_cost = count_cost
+        self.plan_cost_at = plan_cost_at
         self.outcome, self.rule = outcome, rule
         self.floor, self.base_floor = float(floor), float(base_floor)
         self.prior = prior
@@ -123,6 +132,7 @@ class CompetenceWeighting(Weighting):
         self.posterior: Evidence = {}  # evidence before this problem
         self.problem: Evidence = {}  # this problem's evidence so far
         self.calls: list[str] = []  # entry key of each observed call, in order
+        self.deferred_costs: list[float] = []  # plan failures each call adds at the end
         self.carry_over = True  # merge each problem into `posterior` at reset (no ledger)
 
     # ----- evidence ---------------------------------------------------------------------
@@ -130,26 +140,32 @@ class CompetenceWeighting(Weighting):
         """One counted call's outcome (its plan credit comes with `observe_plan`).
 
         With `count_cost`, a call that spent c samples counts as c trials: its internal
-        tries (a hand-crafted sampler's rejections) are failures on both outcomes.
+        tries (a hand-crafted sampler's rejections) are failures on both outcomes, on the
+        plan outcome at the call or at the problem's end (`plan_cost_at`).
         """
         row = self.problem.setdefault(entry, [0.0, 0.0, 0.0, 0.0])
         row[PASS_OK if passed else PASS_FAIL] += 1.0
-        if self.count_cost and cost > 1:
-            row[PASS_FAIL] += cost - 1
-            row[PLAN_FAIL] += cost - 1
+        extra = float(cost - 1) if self.count_cost and cost > 1 else 0.0
+        row[PASS_FAIL] += extra
+        if self.plan_cost_at == "call":
+            row[PLAN_FAIL] += extra
+            extra = 0.0
         self.calls.append(entry)
+        self.deferred_costs.append(extra)
 
     def observe_plan(self, plan_calls: Iterable[int]) -> None:
         """Credit every observed call of the problem: in the returned plan or not."""
         in_plan = set(plan_calls)
         for position, entry in enumerate(self.calls):
-            self.problem[entry][PLAN_OK if position in in_plan else PLAN_FAIL] += 1.0
+            row = self.problem[entry]
+            row[PLAN_OK if position in in_plan else PLAN_FAIL] += 1.0
+            row[PLAN_FAIL] += self.deferred_costs[position]
 
     def reset(self) -> None:
         """A new problem: carry the last one's evidence over (without a ledger) and clear it."""
         if self.carry_over:
             merge_evidence(self.posterior, self.problem)
-        self.problem, self.calls = {}, []
+        self.problem, self.calls, self.deferred_costs = {}, [], []
 
     def problem_evidence(self) -> Evidence:
         """The evidence of the problem just planned (what a ledger merges)."""
@@ -163,7 +179,7 @@ class CompetenceWeighting(Weighting):
         """Plan from this posterior (a ledger's states say: carry nothing over)."""
         self.posterior = copy_evidence(state.get("posterior", {}))
         self.carry_over = bool(state.get("carry_over", True))
-        self.problem, self.calls = {}, []
+        self.problem, self.calls, self.deferred_costs = {}, [], []
 
     def beta(self, entry: str) -> tuple[float, float]:
         """(alpha, beta) of an entry's posterior on the configured outcome."""
@@ -234,7 +250,10 @@ class CompetenceWeighting(Weighting):
     def describe(self) -> str:
         """Name and settings, for logs."""
         extra = "+geometric" if self.combine_geometric else ""
-        return f"CompetenceWeighting({self.outcome},{self.rule}{extra},at_update={self.at_update})"
+        return (
+            f"CompetenceWeighting({self.outcome},{self.rule}{extra},at_update={self.at_update},"
+            f"plan_cost_at={self.plan_cost_at})"
+        )
 
 
 class EvidenceLedger:

@@ -41,6 +41,25 @@ def test_hand_made_outcomes_give_exact_beta_parameters():
     assert w.posterior == {GEN: [4, 0, 1, 3]}
 
 
+def test_plan_cost_at_end_defers_the_internal_tries_to_the_plan_credit():
+    w = CompetenceWeighting(outcome="plan", plan_cost_at="end")
+    w.observe(BASE, True, cost=4)  # 1 pass, 3 internal tries
+    w.observe(SPEC, True)
+    # Pass evidence counts at once; the plan outcome waits for the problem's end.
+    assert w.problem == {BASE: [1, 3, 0, 0], SPEC: [1, 0, 0, 0]}
+    assert w.beta(BASE) == (1.0, 1.0) == w.beta(SPEC)
+    w.observe_plan([0])
+    assert w.problem == {BASE: [1, 3, 1, 3], SPEC: [1, 0, 0, 1]}
+    at_call = CompetenceWeighting(outcome="plan")
+    at_call.observe(BASE, True, cost=4)
+    assert at_call.beta(BASE) == (1.0, 4.0)  # the seed behaviour: at the call
+    at_call.observe(SPEC, True)
+    at_call.observe_plan([0])
+    assert at_call.problem == w.problem  # the same evidence once the problem ends
+    with pytest.raises(ValueError, match="unknown sampler.weighting.plan_cost_at 'later'"):
+        CompetenceWeighting(plan_cost_at="later")
+
+
 def test_the_ledger_merges_in_index_order_and_applies_the_update_rule():
     ledger = EvidenceLedger(merge_every=2, at_update="decay", decay=0.5)
     assert ledger.chunks([3, 4, 5, 6, 7, 8]) == [[3], [4, 5], [6, 7], [8]]
