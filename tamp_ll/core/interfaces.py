@@ -224,9 +224,11 @@ class SampleOutcome:
 class Sampler(ABC):
     """Proposes continuous parameters for one skeleton step.
 
-    The planner reports, in call order, the outcome of every call it counted (`observe`)
-    and, when the problem ends, which of those calls the returned plan is made of
-    (`observe_plan`); samplers that learn nothing from outcomes ignore both.
+    The planner reports, in call order, the outcome of every call it counted (`observe`);
+    for a call that passed, as soon as the search decides it, whether the next step passed
+    from the state it made (`observe_next`); and, when the problem ends, which of those
+    calls the returned plan is made of (`observe_plan`). Samplers that learn nothing from
+    outcomes ignore all three.
     """
 
     @abstractmethod
@@ -258,6 +260,11 @@ class Sampler(ABC):
 
     def observe(self, outcome: SampleOutcome) -> None:  # noqa: B027 - optional hook
         """The outcome of the problem's next counted call (never of an uncounted one)."""
+
+    def observe_next(self, position: int, next_passed: bool) -> None:  # noqa: B027
+        """Call `position` (in `observe` order), which passed: its next step then passed from
+        the state it made (or it completed the plan), or used up its M calls there. Reported
+        at most once per call; never for a call whose successor the search left undecided."""
 
     def observe_plan(self, plan_calls: Sequence[int]) -> None:  # noqa: B027 - optional hook
         """The problem ended: positions (in `observe` order) of the returned plan's calls.

@@ -265,6 +265,11 @@ class ProbingSampler(CostedSampler):
         entry = plan.entries[plan.names.index(outcome.source)]
         self.shadow.observe(entry, outcome.passed, outcome.cost)
 
+    def observe_next(self, position: int, next_passed: bool) -> None:
+        """Forward a call's next-step outcome to the mixture and the shadow."""
+        self.mixture.observe_next(position, next_passed)
+        self.shadow.observe_next(position, next_passed)
+
     def observe_plan(self, plan_calls: Sequence[int]) -> None:
         """Forward the plan credit to the mixture and the shadow."""
         self.mixture.observe_plan(plan_calls)

@@ -254,6 +254,9 @@ class SeSamEPlanner:
         chosen_params: list[np.ndarray] = [np.empty(0)] * n
         chosen_attempts = [-1] * n
         counts = [0] * n
+        # decided[i]: whether the call that made states[i] has had its next-step outcome
+        # reported (observe_next); the initial state has no such call.
+        decided = [True] * n
         if n == 0:
             solved = task.goal <= self.domain.abstract(task.init)
             return (([task.init], [], []), "") if solved else (None, "unreachable_goal")
@@ -288,9 +291,16 @@ class SeSamEPlanner:
             )
             if valid:
                 assert next_state is not None
+                if not decided[i]:
+                    sampler.observe_next(chosen_attempts[i - 1], True)
+                    decided[i] = True
                 states[i + 1] = next_state
                 chosen_params[i] = params
                 chosen_attempts[i] = len(attempts) - 1
+                if i == n - 1:
+                    sampler.observe_next(chosen_attempts[i], True)  # it completes the plan
+                else:
+                    decided[i + 1] = False
                 i += 1
                 if i > len(search.longest_prefix):
                     search.longest_prefix = chosen_attempts[:i]
@@ -298,6 +308,9 @@ class SeSamEPlanner:
             # Backtrack past every step that has used up its M samples.
             while counts[i] >= per_step:
                 counts[i] = 0
+                if not decided[i]:  # the state the call before made is a dead end
+                    sampler.observe_next(chosen_attempts[i - 1], False)
+                    decided[i] = True
                 if i == 0:
                     if first_step_exhaustible:
                         return None, "skeleton_exhausted"

@@ -1,9 +1,11 @@
 """`sampler/weighting=competence`: each component weighed by how often its proposals work.
 
 The planner reports the outcome of every counted call (`Sampler.observe`) and, when the
-problem ends, which calls the returned plan is made of (`Sampler.observe_plan`). The
-weighting keeps Beta-Bernoulli evidence per (domain, typed operator, component) over two
-outcomes: "the proposal passed its step" and "it ended in the returned plan". Per call it
+problem ends, which calls the returned plan is made of (`Sampler.observe_plan`); as soon as
+the search knows it, whether a passing call's successor state let the next step pass
+(`Sampler.observe_next`). The weighting keeps Beta-Bernoulli evidence per (domain, typed
+operator, component) over three outcomes: "the proposal passed its step", "it ended in the
+returned plan" and "its next step passed from the state it made". Per call it
 draws a rate per component from its posterior (Thompson) or takes an upper confidence
 bound (UCB); the best component gets the mass left after every component's floor share.
 
@@ -26,13 +28,15 @@ import numpy as np
 
 from tamp_ll.samplers.weighting import GeometricWeighting, MixtureCall, Weighting
 
-OUTCOMES = ("pass", "plan", "mix")
+OUTCOMES = ("pass", "plan", "mix", "next")
 RULES = ("thompson", "ucb")
 AT_UPDATE = ("reset", "decay", "keep")
 PLAN_COST_AT = ("call", "end")
-PASS_OK, PASS_FAIL, PLAN_OK, PLAN_FAIL = range(4)  # the entries of one evidence row
+PASS_OK, PASS_FAIL, PLAN_OK, PLAN_FAIL, NEXT_OK, NEXT_FAIL = range(6)  # one evidence row
+ROW_LENGTH = 6
 
-Evidence = dict[str, list[float]]  # entry key -> [passed, failed, in plan, not in plan]
+# entry key -> [passed, failed, in plan, not in plan, next step passed, next step failed]
+Evidence = dict[str, list[float]]
 
 
 def entry_key(domain: str, typed_key: str, component: str, model: str) -> str:
@@ -43,21 +47,24 @@ def entry_key(domain: str, typed_key: str, component: str, model: str) -> str:
 def merge_evidence(into: Evidence, evidence: Evidence) -> None:
     """Add one problem's (or chunk's) counts into `into`, in place."""
     for key, row in evidence.items():
-        target = into.setdefault(key, [0.0, 0.0, 0.0, 0.0])
+        target = into.setdefault(key, [0.0] * ROW_LENGTH)
         for i, value in enumerate(row):
             target[i] += value
 
 
 def copy_evidence(evidence: Evidence) -> Evidence:
-    """A deep copy (rows are lists)."""
-    return {key: list(row) for key, row in evidence.items()}
+    """A deep copy (rows are lists); rows saved before the next-step outcome are padded."""
+    return {key: [*row, *[0.0] * (ROW_LENGTH - len(row))] for key, row in evidence.items()}
 
 
 class CompetenceWeighting(Weighting):
     """Components chosen by their measured success rate; the base keeps a floor share.
 
     `outcome`: which evidence the rate reads (`pass`: the step passed; `plan`: the call
-    ended in the returned plan, credited when the problem ends; `mix`: half of each).
+    ended in the returned plan, credited when the problem ends; `mix`: half of pass and
+    plan; `next`: the call passed and the next step then passed from the state it made, or
+    it completed the plan; a passing call whose next step used up its M calls failed, and
+    a call the search ended before deciding counts for neither side).
     `rule`: `thompson` (a rate drawn from each Beta posterior with the planner's generator)
     or `ucb` (posterior mean + `ucb_scale` standard deviations). Every component gets at
     least `floor`; the base gets `base_floor` until some component's posterior mean beats
@@ -133,6 +140,7 @@ class CompetenceWeighting(Weighting):
         self.problem: Evidence = {}  # this problem's evidence so far
         self.calls: list[str] = []  # entry key of each observed call, in order
         self.deferred_costs: list[float] = []  # plan failures each call adds at the end
+        self.next_costs: list[float] = []  # next-step failures each call adds when decided
         self.carry_over = True  # merge each problem into `posterior` at reset (no ledger)
 
     # ----- evidence ---------------------------------------------------------------------
@@ -143,15 +151,26 @@ class CompetenceWeighting(Weighting):
         tries (a hand-crafted sampler's rejections) are failures on both outcomes, on the
         plan outcome at the call or at the problem's end (`plan_cost_at`).
         """
-        row = self.problem.setdefault(entry, [0.0, 0.0, 0.0, 0.0])
+        row = self.problem.setdefault(entry, [0.0] * ROW_LENGTH)
         row[PASS_OK if passed else PASS_FAIL] += 1.0
         extra = float(cost - 1) if self.count_cost and cost > 1 else 0.0
         row[PASS_FAIL] += extra
+        if not passed:
+            row[NEXT_FAIL] += 1.0 + extra  # a failed call made no state: decided at once
+        self.calls.append(entry)
+        self.next_costs.append(extra if passed else 0.0)
         if self.plan_cost_at == "call":
             row[PLAN_FAIL] += extra
             extra = 0.0
-        self.calls.append(entry)
         self.deferred_costs.append(extra)
+
+    def observe_next(self, position: int, next_passed: bool) -> None:
+        """Call `position` (in `observe` order) passed; its next step passed from the state
+        it made (or it completed the plan), or used up its calls there. Its internal tries
+        count against it now, on the next-step outcome."""
+        row = self.problem[self.calls[position]]
+        row[NEXT_OK if next_passed else NEXT_FAIL] += 1.0
+        row[NEXT_FAIL] += self.next_costs[position]
 
     def observe_plan(self, plan_calls: Iterable[int]) -> None:
         """Credit every observed call of the problem: in the returned plan or not."""
@@ -165,7 +184,7 @@ class CompetenceWeighting(Weighting):
         """A new problem: carry the last one's evidence over (without a ledger) and clear it."""
         if self.carry_over:
             merge_evidence(self.posterior, self.problem)
-        self.problem, self.calls, self.deferred_costs = {}, [], []
+        self.problem, self.calls, self.deferred_costs, self.next_costs = {}, [], [], []
 
     def problem_evidence(self) -> Evidence:
         """The evidence of the problem just planned (what a ledger merges)."""
@@ -179,7 +198,7 @@ class CompetenceWeighting(Weighting):
         """Plan from this posterior (a ledger's states say: carry nothing over)."""
         self.posterior = copy_evidence(state.get("posterior", {}))
         self.carry_over = bool(state.get("carry_over", True))
-        self.problem, self.calls, self.deferred_costs = {}, [], []
+        self.problem, self.calls, self.deferred_costs, self.next_costs = {}, [], [], []
 
     def beta(self, entry: str) -> tuple[float, float]:
         """(alpha, beta) of an entry's posterior on the configured outcome."""
@@ -188,7 +207,7 @@ class CompetenceWeighting(Weighting):
         extra = self.problem.get(entry)
         if row is None and extra is None:
             return a0, b0
-        counts = [0.0, 0.0, 0.0, 0.0]
+        counts = [0.0] * ROW_LENGTH
         for source in (row, extra):
             if source is not None:
                 for i, value in enumerate(source):
@@ -197,6 +216,8 @@ class CompetenceWeighting(Weighting):
             return a0 + counts[PASS_OK], b0 + counts[PASS_FAIL]
         if self.outcome == "plan":
             return a0 + counts[PLAN_OK], b0 + counts[PLAN_FAIL]
+        if self.outcome == "next":
+            return a0 + counts[NEXT_OK], b0 + counts[NEXT_FAIL]
         return (
             a0 + 0.5 * (counts[PASS_OK] + counts[PLAN_OK]),
             b0 + 0.5 * (counts[PASS_FAIL] + counts[PLAN_FAIL]),

@@ -68,7 +68,7 @@ class MixtureSampler(LearnedSampler):
     `proposal_precheck`, redrawn from that component while the domain rejects it. With no
     specialized model for the operator's types the weights are fixed: 0.5 generic, 0.5 base. A
     weighting that learns from the planner's outcomes (competence) decides every call itself,
-    and the planner's outcomes are forwarded to it (`observe`, `observe_plan`).
+    and the planner's outcomes are forwarded to it (`observe`, `observe_next`, `observe_plan`).
     """
 
     def __init__(
@@ -261,6 +261,12 @@ class MixtureSampler(LearnedSampler):
         plan = self._plans[id(outcome.ground_op)]
         entry = plan.entries[plan.names.index(outcome.source)]
         competence.observe(entry, outcome.passed, outcome.cost)
+
+    def observe_next(self, position: int, next_passed: bool) -> None:
+        """Pass a call's next-step outcome to an outcome-learning weighting."""
+        competence = outcome_weighting(self)
+        if competence is not None:
+            competence.observe_next(position, next_passed)
 
     def observe_plan(self, plan_calls: Sequence[int]) -> None:
         """Credit the returned plan's calls to an outcome-learning weighting."""

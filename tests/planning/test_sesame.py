@@ -210,3 +210,40 @@ def test_expected_atom_check_rejects_a_step_that_undoes_an_earlier_one():
     assert counts[True] == ([0, 1, 1, 2], [True, False, True, True])
     with pytest.raises(PlannerConfigError, match="check_expected_atoms"):
         PlannerConfig(check_expected_atoms="false")
+
+
+class NextRecorder(ScriptedSampler):
+    """A scripted sampler that records the planner's next-step reports."""
+
+    def __init__(self, scripts) -> None:
+        super().__init__(scripts)
+        self.reports: list[tuple[int, bool]] = []
+
+    def observe_next(self, position: int, next_passed: bool) -> None:
+        self.reports.append((position, next_passed))
+
+
+@pytest.mark.parametrize(
+    "budget, reports",
+    [
+        # s0 passes (0); s1 fails M = 2 times: call 0 made a dead end. s0 passes again (3),
+        # s1 passes (4): call 3 was useful; s2 passes (5): 4 was useful, 5 completes the plan.
+        (None, [(0, False), (3, True), (4, True), (5, True)]),
+        (3, [(0, False)]),  # B = 3 ends the search right after the dead end is known
+        (2, []),  # B = 2 ends it while call 0's next step has a call left: undecided
+    ],
+)
+def test_next_step_outcomes_are_reported_once_when_the_search_decides_them(budget, reports):
+    domain = ToyDomain(3)
+    planner = SeSamEPlanner(
+        domain,
+        PlannerConfig(max_samples_total=budget, max_samples_per_step=2),
+        backend=InOrderPlanner(3),
+    )
+    sampler = NextRecorder({"s0": [PASS], "s1": [FAIL, FAIL, PASS], "s2": [PASS]})
+    result = planner.solve(domain.sample_task(np.random.default_rng(0)), sampler,
+                           np.random.default_rng(0))  # fmt: skip
+    assert sampler.reports == reports
+    assert result.solved == (budget is None)
+    if budget is None:
+        assert [a.step for a in result.attempts] == [0, 1, 1, 0, 1, 2]

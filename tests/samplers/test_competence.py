@@ -22,7 +22,7 @@ def test_hand_made_outcomes_give_exact_beta_parameters():
     w.observe(BASE, True, cost=3)  # 3 samples: 1 pass, 2 internal tries failed
     w.observe(SPEC, True)
     w.observe_plan([0, 3])  # calls 0 and 3 make the returned plan
-    assert w.problem == {SPEC: [2, 1, 2, 1], BASE: [1, 2, 0, 3]}
+    assert w.problem == {SPEC: [2, 1, 2, 1, 0, 1], BASE: [1, 2, 0, 3, 0, 0]}
     assert w.beta(SPEC) == (3.0, 3.0) and w.beta(BASE) == (2.0, 4.0)
     assert w.beta(GEN) == (1.0, 2.0)  # no evidence: the prior
     w.outcome = "plan"
@@ -30,15 +30,16 @@ def test_hand_made_outcomes_give_exact_beta_parameters():
     w.outcome = "mix"
     assert w.beta(BASE) == (1.5, 4.5)
     w.reset()  # no ledger: the problem's evidence carries over to the next problem
-    assert w.problem == {} and w.posterior == {SPEC: [2, 1, 2, 1], BASE: [1, 2, 0, 3]}
+    assert w.problem == {} and w.posterior == {SPEC: [2, 1, 2, 1, 0, 1], BASE: [1, 2, 0, 3, 0, 0]}
     w.observe(SPEC, False)
-    # mix: posterior [2, 1, 2, 1] plus this problem's [0, 1, 0, 0], half of each outcome
+    # mix: posterior [2, 1, 2, 1] plus this problem's [0, 1, 0, 0], half of pass and plan
     assert w.beta(SPEC) == (1.0 + 0.5 * (2 + 2), 2.0 + 0.5 * (2 + 1))
-    # A ledger state: planned from its posterior, nothing carried over between problems.
+    # A ledger state: planned from its posterior, nothing carried over between problems;
+    # a row saved before the next-step outcome is padded.
     w.load_state({"posterior": {GEN: [4, 0, 1, 3]}, "carry_over": False})
     w.observe(GEN, True)
     w.reset()
-    assert w.posterior == {GEN: [4, 0, 1, 3]}
+    assert w.posterior == {GEN: [4, 0, 1, 3, 0, 0]}
 
 
 def test_plan_cost_at_end_defers_the_internal_tries_to_the_plan_credit():
@@ -46,10 +47,10 @@ def test_plan_cost_at_end_defers_the_internal_tries_to_the_plan_credit():
     w.observe(BASE, True, cost=4)  # 1 pass, 3 internal tries
     w.observe(SPEC, True)
     # Pass evidence counts at once; the plan outcome waits for the problem's end.
-    assert w.problem == {BASE: [1, 3, 0, 0], SPEC: [1, 0, 0, 0]}
+    assert w.problem == {BASE: [1, 3, 0, 0, 0, 0], SPEC: [1, 0, 0, 0, 0, 0]}
     assert w.beta(BASE) == (1.0, 1.0) == w.beta(SPEC)
     w.observe_plan([0])
-    assert w.problem == {BASE: [1, 3, 1, 3], SPEC: [1, 0, 0, 1]}
+    assert w.problem == {BASE: [1, 3, 1, 3, 0, 0], SPEC: [1, 0, 0, 1, 0, 0]}
     at_call = CompetenceWeighting(outcome="plan")
     at_call.observe(BASE, True, cost=4)
     assert at_call.beta(BASE) == (1.0, 4.0)  # the seed behaviour: at the call
@@ -60,21 +61,49 @@ def test_plan_cost_at_end_defers_the_internal_tries_to_the_plan_credit():
         CompetenceWeighting(plan_cost_at="later")
 
 
+def test_the_next_step_outcome_is_decided_at_once_for_a_failed_call_later_for_a_pass():
+    w = CompetenceWeighting(outcome="next")
+    w.observe(BASE, True, cost=3)  # passes; its 2 internal tries wait for the decision
+    w.observe(SPEC, False)  # a failed call made no state: a next-step failure at once
+    w.observe(SPEC, True)
+    # (the tries count against the plan outcome at the call: plan_cost_at=call)
+    assert w.problem == {BASE: [1, 2, 0, 2, 0, 0], SPEC: [1, 1, 0, 0, 0, 1]}
+    w.observe_next(0, True)  # the base's state let the next step pass: 1 success, 2 tries
+    w.observe_next(2, False)  # the specialized call's state was a dead end
+    assert w.problem == {BASE: [1, 2, 0, 2, 1, 2], SPEC: [1, 1, 0, 0, 0, 2]}
+    assert w.beta(BASE) == (2.0, 3.0) and w.beta(SPEC) == (1.0, 3.0)
+    w.observe_plan([0])  # the plan credit is kept apart
+    assert w.problem[BASE][2:4] == [1, 2] and w.problem[SPEC][2:4] == [0, 2]
+
+
 def test_the_ledger_merges_in_index_order_and_applies_the_update_rule():
     ledger = EvidenceLedger(merge_every=2, at_update="decay", decay=0.5)
     assert ledger.chunks([3, 4, 5, 6, 7, 8]) == [[3], [4, 5], [6, 7], [8]]
-    ledger.add(0, {SPEC: [1, 1, 0, 2]})
+    ledger.add(0, {SPEC: [1, 1, 0, 2, 0, 0]})
     assert ledger.planning_state()["posterior"] == {}  # the chunk [0, 1] is not over
-    ledger.add(1, {SPEC: [2, 0, 2, 0], BASE: [0, 4, 0, 4]})
-    assert ledger.planning_state() == {"posterior": {SPEC: [3, 1, 2, 2], BASE: [0, 4, 0, 4]},
-                                       "carry_over": False}  # fmt: skip
-    ledger.add(2, {GEN: [1, 0, 1, 0]})
+    ledger.add(1, {SPEC: [2, 0, 2, 0, 0, 0], BASE: [0, 4, 0, 4, 0, 0]})
+    assert ledger.planning_state() == {
+        "posterior": {SPEC: [3, 1, 2, 2, 0, 0], BASE: [0, 4, 0, 4, 0, 0]},
+        "carry_over": False,
+    }
+    ledger.add(2, {GEN: [1, 0, 1, 0, 0, 0]})
     ledger.at_update(["specialized:Fill[slot]", "generic:Other"])  # the base is never touched
-    assert ledger.merged == {SPEC: [1.5, 0.5, 1, 1], BASE: [0, 4, 0, 4], GEN: [1, 0, 1, 0]}
+    assert ledger.merged == {
+        SPEC: [1.5, 0.5, 1, 1, 0, 0],
+        BASE: [0, 4, 0, 4, 0, 0],
+        GEN: [1, 0, 1, 0, 0, 0],
+    }
     assert ledger.chunk_start == ledger.merged  # an update starts a chunk
     restored = EvidenceLedger(2, "reset", state=ledger.state())
     restored.at_update(["generic:Fill"])
-    assert restored.merged[GEN] == [0, 0, 0, 0] and restored.merged[SPEC] == [1.5, 0.5, 1, 1]
+    assert restored.merged[GEN] == [0, 0, 0, 0, 0, 0] and restored.merged[SPEC] == [
+        1.5,
+        0.5,
+        1,
+        1,
+        0,
+        0,
+    ]
 
 
 def drive(rule: str, failing: str, posterior=None, calls: int = 200) -> np.ndarray:
@@ -168,6 +197,24 @@ def test_outcomes_are_reported_only_for_counted_calls():
     assert recorder.plans == [result.plan_attempts] == [[0, 1]]
 
 
+def next_step_passed(attempts, position: int) -> bool:
+    """Whether a call passed and the next step then passed from its state (or it was the
+    last step), read off the call sequence of a solved problem: the calls after it at the
+    next step, up to the next call at its own step or before."""
+    attempt = attempts[position]
+    if not attempt.valid:
+        return False
+    last_step = max(a.step for a in attempts)
+    if attempt.step == last_step:
+        return True
+    for later in attempts[position + 1 :]:
+        if later.step <= attempt.step:
+            return False
+        if later.step == attempt.step + 1 and later.valid:
+            return True
+    raise AssertionError("a solved problem decides every passing call")
+
+
 def test_the_mixture_learns_exactly_what_the_planner_reports():
     domain = ToyDomain(2)
     bank = fixed_bank(specialized=FixedModel(0.9, 0.0), generic=FixedModel(0.1, 0.0))
@@ -183,9 +230,10 @@ def test_the_mixture_learns_exactly_what_the_planner_reports():
             domain.sample_task(np.random.default_rng(i)), sampler, np.random.default_rng(i)
         )
         for position, attempt in enumerate(result.attempts):
-            row = expected.setdefault(names[attempt.source], [0, 0, 0, 0])
+            row = expected.setdefault(names[attempt.source], [0, 0, 0, 0, 0, 0])
             row[0 if attempt.valid else 1] += 1
             row[2 if position in result.plan_attempts else 3] += 1
+            row[4 if next_step_passed(result.attempts, position) else 5] += 1
         assert result.solved
     sampler.reset()  # carries the last problem over
     assert weighting.posterior == expected
