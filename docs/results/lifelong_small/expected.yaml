@@ -6,3 +6,4 @@ jobs:
   - {labels: [mixture@competence_reset+replay, mixture@competence_decay+replay], seeds: [0]}
   - {labels: [mixture+finetune, mixture+retrain, generic+replay, specialized+replay, nsrt+replay], seeds: [0, 1, 2]}
   - {labels: ["mixture+replay [scene]"], seeds: [0, 1, 2]}
+  - {labels: [mixture@competence_next+replay], seeds: [0, 1, 2]}
