@@ -103,12 +103,14 @@ lifelong-small: setup
 		hydra.sweep.dir=$(LIFELONG_DIR)/nsrt
 	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
 
-# The outcome-aware mixture (issue 16) beside those runs: competence on seeds 0-2, and its
-# variants (the plan outcome; combined with the geometric weights; evidence reset or halved
-# at a model update) on seed 0.
+# The outcome-aware mixture (issue 16) beside those runs: competence, competence_plan and
+# competence_next (the next-step outcome) on seeds 0-2, and the other variants (combined
+# with the geometric weights; evidence reset or halved at a model update) on seed 0.
 lifelong-small-competence: setup
 	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay \
 		sampler/weighting=competence hydra.sweep.dir=$(LIFELONG_DIR)/mixture_competence
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay \
+		sampler/weighting=competence_next hydra.sweep.dir=$(LIFELONG_DIR)/mixture_competence_next
 	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS_SHORT) sampler=mixture strategy=replay \
 		sampler/weighting=competence_plan,competence_geometric,competence_reset,competence_decay \
 		hydra.sweep.dir=$(LIFELONG_DIR)/mixture_competence_variants
