@@ -110,9 +110,10 @@ lifelong-small-competence: setup
 	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay \
 		sampler/weighting=competence hydra.sweep.dir=$(LIFELONG_DIR)/mixture_competence
 	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay \
-		sampler/weighting=competence_next hydra.sweep.dir=$(LIFELONG_DIR)/mixture_competence_next
+		sampler/weighting=competence_plan,competence_next \
+		hydra.sweep.dir=$(LIFELONG_DIR)/mixture_competence_outcomes
 	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS_SHORT) sampler=mixture strategy=replay \
-		sampler/weighting=competence_plan,competence_geometric,competence_reset,competence_decay \
+		sampler/weighting=competence_geometric,competence_reset,competence_decay \
 		hydra.sweep.dir=$(LIFELONG_DIR)/mixture_competence_variants
 	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
 
