@@ -139,8 +139,7 @@ class CompetenceWeighting(Weighting):
         self.posterior: Evidence = {}  # evidence before this problem
         self.problem: Evidence = {}  # this problem's evidence so far
         self.calls: list[str] = []  # entry key of each observed call, in order
-        self.deferred_costs: list[float] = []  # plan failures each call adds at the end
-        self.next_costs: list[float] = []  # next-step failures each call adds when decided
+        self.tries: list[float] = []  # each observed call's internal tries (cost - 1)
         self.carry_over = True  # merge each problem into `posterior` at reset (no ledger)
 
     # ----- evidence ---------------------------------------------------------------------
@@ -153,16 +152,14 @@ class CompetenceWeighting(Weighting):
         """
         row = self.problem.setdefault(entry, [0.0] * ROW_LENGTH)
         row[PASS_OK if passed else PASS_FAIL] += 1.0
-        extra = float(cost - 1) if self.count_cost and cost > 1 else 0.0
-        row[PASS_FAIL] += extra
+        tries = float(cost - 1) if self.count_cost and cost > 1 else 0.0
+        row[PASS_FAIL] += tries
         if not passed:
-            row[NEXT_FAIL] += 1.0 + extra  # a failed call made no state: decided at once
-        self.calls.append(entry)
-        self.next_costs.append(extra if passed else 0.0)
+            row[NEXT_FAIL] += 1.0 + tries  # a failed call made no state: decided at once
         if self.plan_cost_at == "call":
-            row[PLAN_FAIL] += extra
-            extra = 0.0
-        self.deferred_costs.append(extra)
+            row[PLAN_FAIL] += tries
+        self.calls.append(entry)
+        self.tries.append(tries)
 
     def observe_next(self, position: int, next_passed: bool) -> None:
         """Call `position` (in `observe` order) passed; its next step passed from the state
@@ -170,7 +167,7 @@ class CompetenceWeighting(Weighting):
         count against it now, on the next-step outcome."""
         row = self.problem[self.calls[position]]
         row[NEXT_OK if next_passed else NEXT_FAIL] += 1.0
-        row[NEXT_FAIL] += self.next_costs[position]
+        row[NEXT_FAIL] += self.tries[position]
 
     def observe_plan(self, plan_calls: Iterable[int]) -> None:
         """Credit every observed call of the problem: in the returned plan or not."""
@@ -178,13 +175,14 @@ class CompetenceWeighting(Weighting):
         for position, entry in enumerate(self.calls):
             row = self.problem[entry]
             row[PLAN_OK if position in in_plan else PLAN_FAIL] += 1.0
-            row[PLAN_FAIL] += self.deferred_costs[position]
+            if self.plan_cost_at == "end":
+                row[PLAN_FAIL] += self.tries[position]
 
     def reset(self) -> None:
         """A new problem: carry the last one's evidence over (without a ledger) and clear it."""
         if self.carry_over:
             merge_evidence(self.posterior, self.problem)
-        self.problem, self.calls, self.deferred_costs, self.next_costs = {}, [], [], []
+        self.problem, self.calls, self.tries = {}, [], []
 
     def problem_evidence(self) -> Evidence:
         """The evidence of the problem just planned (what a ledger merges)."""
@@ -198,7 +196,7 @@ class CompetenceWeighting(Weighting):
         """Plan from this posterior (a ledger's states say: carry nothing over)."""
         self.posterior = copy_evidence(state.get("posterior", {}))
         self.carry_over = bool(state.get("carry_over", True))
-        self.problem, self.calls, self.deferred_costs, self.next_costs = {}, [], [], []
+        self.problem, self.calls, self.tries = {}, [], []
 
     def beta(self, entry: str) -> tuple[float, float]:
         """(alpha, beta) of an entry's posterior on the configured outcome."""

@@ -96,14 +96,8 @@ def test_the_ledger_merges_in_index_order_and_applies_the_update_rule():
     assert ledger.chunk_start == ledger.merged  # an update starts a chunk
     restored = EvidenceLedger(2, "reset", state=ledger.state())
     restored.at_update(["generic:Fill"])
-    assert restored.merged[GEN] == [0, 0, 0, 0, 0, 0] and restored.merged[SPEC] == [
-        1.5,
-        0.5,
-        1,
-        1,
-        0,
-        0,
-    ]
+    assert restored.merged[GEN] == [0, 0, 0, 0, 0, 0]
+    assert restored.merged[SPEC] == [1.5, 0.5, 1, 1, 0, 0]
 
 
 def drive(rule: str, failing: str, posterior=None, calls: int = 200) -> np.ndarray:
