@@ -3,4 +3,4 @@
 # `python -m tamp_ll.analysis.results status docs/results/study_small_scene` lists what remains.
 jobs:
   - {labels: ["uniform [scene]", "specialized [scene]", "generic [scene]", "mixture [scene]", "mixture@competence [scene]", "cd_generic [scene]", "cd_mixture [scene]", "cd_mixture@competence [scene]"], k: [50, 200], seeds: [0]}
-  - {labels: ["uniform [scene]", "mixture [scene]"], k: [500], seeds: [0]}
+  - {labels: ["uniform [scene]", "specialized [scene]", "generic [scene]", "mixture [scene]"], k: [500], seeds: [0]}
