@@ -82,8 +82,8 @@ gallery-household: setup
 
 # The lifelong results of the README: the `small` preset, 3 seeds each: uniform; the mixture
 # with replay, finetune (with the forgetting evaluation) and retrain; the single-model methods
-# generic and specialized with replay. NSRT + replay (its rejection sampler costs about 1.5 ms
-# a sample here) runs on LIFELONG_SEEDS_SHORT (=0,1,2 for every seed).
+# generic and specialized with replay. NSRT + replay (about 1 ms a sample here, 2x the others;
+# docs/performance.md) runs on LIFELONG_SEEDS_SHORT (=0,1,2 for every seed).
 LIFELONG_DIR ?= multirun/lifelong_small
 LIFELONG_SEEDS ?= 0,1,2
 LIFELONG_SEEDS_SHORT ?= 0

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import weakref
+from dataclasses import dataclass
 from typing import Any, cast
 
 import numpy as np
@@ -10,8 +12,39 @@ from torch import nn
 
 from tamp_ll.models.config import NSRTConfig, TrainerSettings
 from tamp_ll.models.fitting import Batch, fit_module
+from tamp_ll.models.sampling import tensor_versions
 from tamp_ll.models.scaling import as_tensor, box_to_unit, fit_range, unit_to_box
 from tamp_ll.models.warm_start import WarmStartedModule
+
+# The first accepted proposal wins, so the classifier scores the first this many in-box
+# proposals, and the rest only if it rejects them all: the choice of scoring them all at
+# once, at a fraction of the cost when a trained regressor's first proposals pass.
+FIRST_CHUNK = 8
+
+
+@dataclass
+class _SamplingState:
+    """What `NSRTModel.sample` keeps between calls: its tensors, and its last regression."""
+
+    regression_inputs: tuple[torch.Tensor, ...]  # the regressor's weights and the x scaling
+    classifier_layers: tuple[tuple[torch.Tensor, torch.Tensor], ...]
+    last_key: bytes = b""
+    last_versions: tuple[int, ...] = ()
+    last_answer: tuple[torch.Tensor, np.ndarray, np.ndarray] | None = None
+
+
+# Kept outside the models, so that it never travels with one to another process.
+_SAMPLING_STATES: weakref.WeakKeyDictionary[NSRTModel, _SamplingState] = weakref.WeakKeyDictionary()
+
+
+def mlp_forward(
+    layers: tuple[tuple[torch.Tensor, torch.Tensor], ...], inputs: torch.Tensor
+) -> torch.Tensor:
+    """An `mlp`'s output from its (weight, bias) pairs: the same ops without module calls."""
+    hidden = inputs
+    for weight, bias in layers[:-1]:
+        hidden = torch.relu(nn.functional.linear(hidden, weight, bias))
+    return nn.functional.linear(hidden, *layers[-1])
 
 
 def mlp(inputs: int, outputs: int, hidden: int, layers: int) -> nn.Sequential:
@@ -175,23 +208,61 @@ class NSRTModel(nn.Module):
         returned (or, if none lies in the box, the regressor's mean clipped into it).
         """
         tries = self.config.max_rejection_tries
+        state = self.sampling_state()
+        xs, mean, std = self.regression(x, state)
+        proposals = mean + std * rng.standard_normal((tries, len(mean)))
+        in_box = np.flatnonzero(np.all(np.abs(proposals) <= 1.0, axis=1))
+        if not bool(self.has_classifier):  # no failed samples seen yet: accept any in-box one
+            if in_box.size:
+                return self.to_box(proposals[in_box[0]]), int(in_box[0]) + 1
+            return self.to_box(np.clip(mean, -1.0, 1.0)), tries
+        scores = np.full(tries, -1.0)
+        for rows in (in_box[:FIRST_CHUNK], in_box[FIRST_CHUNK:]):
+            if not rows.size:
+                break
+            inputs = torch.cat([xs.expand(rows.size, -1), as_tensor(proposals[rows])], dim=1)
+            logits = mlp_forward(state.classifier_layers, inputs)[:, 0]
+            scores[rows] = torch.sigmoid(logits).double().numpy()
+            accepted = rows[scores[rows] >= 0.5]
+            if accepted.size:
+                return self.to_box(proposals[accepted[0]]), int(accepted[0]) + 1
+        if in_box.size:  # every in-box proposal rejected: the one the classifier likes best
+            return self.to_box(proposals[int(scores.argmax())]), tries
+        return self.to_box(np.clip(mean, -1.0, 1.0)), tries
+
+    def sampling_state(self) -> _SamplingState:
+        """This model's `_SamplingState` (made at its first draw in this process)."""
+        state = _SAMPLING_STATES.get(self)
+        if state is None:
+            linears = [m for m in self.classifier.net if isinstance(m, nn.Linear)]
+            state = _SAMPLING_STATES[self] = _SamplingState(
+                (*self.regressor.parameters(), self.x_low, self.x_span),
+                tuple((m.weight, m.bias) for m in linears),
+            )
+        return state
+
+    def regression(
+        self, x: np.ndarray, state: _SamplingState
+    ) -> tuple[torch.Tensor, np.ndarray, np.ndarray]:
+        """(scaled x, proposal mean, proposal std) at features x, kept for the next call.
+
+        The planner asks again from the same state until a step passes (up to M calls), so
+        the last answer is reused while x and the weights are unchanged.
+        """
+        key = np.asarray(x, dtype=float).tobytes()
+        versions = tensor_versions(state.regression_inputs)
+        if state.last_answer is not None and (key, versions) == (
+            state.last_key,
+            state.last_versions,
+        ):
+            return state.last_answer
         xs = self.scale_x(x)
         mean, log_var = self.regressor(xs)
-        mean, std = mean[0].double().numpy(), (0.5 * log_var[0]).exp().double().numpy()
-        proposals = mean + std * rng.standard_normal((tries, len(mean)))
-        in_box = np.all(np.abs(proposals) <= 1.0, axis=1)
-        inputs = torch.cat([xs.expand(tries, -1), as_tensor(proposals)], dim=1)
-        if bool(self.has_classifier):
-            scores = torch.sigmoid(self.classifier(inputs)).double().numpy()
-        else:  # no failed samples seen yet: accept every in-box proposal
-            scores = np.ones(tries)
-        accepted = in_box & (scores >= 0.5)
-        if accepted.any():
-            first = int(np.argmax(accepted))
-            chosen, drawn = proposals[first], first + 1
-        elif in_box.any():
-            chosen, drawn = proposals[np.where(in_box, scores, -1.0).argmax()], tries
-        else:
-            chosen, drawn = np.clip(mean, -1.0, 1.0), tries
-        params = unit_to_box(chosen, self.param_low.numpy(), self.param_high.numpy())
-        return np.clip(params, self.param_low.numpy(), self.param_high.numpy()), drawn
+        answer = (xs, mean[0].double().numpy(), (0.5 * log_var[0]).exp().double().numpy())
+        state.last_key, state.last_versions, state.last_answer = key, versions, answer
+        return answer
+
+    def to_box(self, unit_params: np.ndarray) -> np.ndarray:
+        """Params in [-1, 1] -> the operator's box."""
+        params = unit_to_box(unit_params, self.param_low.numpy(), self.param_high.numpy())
+        return np.clip(params, self.param_low.numpy(), self.param_high.numpy())

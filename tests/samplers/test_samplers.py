@@ -169,6 +169,69 @@ def test_nsrt_rejects_what_the_classifier_dislikes_and_falls_back_when_all_are_r
     assert tries == 50 and -1.0 <= params[0] <= 1.0
 
 
+def score_all_reference(model: NSRTModel, x: np.ndarray, rng: np.random.Generator):
+    """The rejection step as first written: every proposal scored in one batch."""
+    import torch
+
+    from tamp_ll.models.scaling import as_tensor
+
+    with torch.no_grad():
+        xs = model.scale_x(x)
+        mean, log_var = model.regressor(xs)
+        mean, std = mean[0].double().numpy(), (0.5 * log_var[0]).exp().double().numpy()
+        tries = model.config.max_rejection_tries
+        proposals = mean + std * rng.standard_normal((tries, len(mean)))
+        in_box = np.all(np.abs(proposals) <= 1.0, axis=1)
+        inputs = torch.cat([xs.expand(tries, -1), as_tensor(proposals)], dim=1)
+        scores = torch.sigmoid(model.classifier(inputs)).double().numpy()
+    accepted = in_box & (scores >= 0.5)
+    if accepted.any():
+        return model.to_box(proposals[int(np.argmax(accepted))]), int(np.argmax(accepted)) + 1
+    if in_box.any():
+        return model.to_box(proposals[np.where(in_box, scores, -1.0).argmax()]), tries
+    return model.to_box(np.clip(mean, -1.0, 1.0)), tries
+
+
+@pytest.mark.parametrize("classifier_bias", [3.0, 0.0, -0.3, -100.0])
+def test_nsrt_scoring_in_chunks_chooses_what_scoring_every_proposal_chooses(classifier_bias):
+    import torch
+
+    torch.manual_seed(0)
+    model = NSRTModel(3, 2, [-2.0, 0.0], [2.0, 1.0], {"hidden_dim": 16})
+    model.has_classifier.fill_(True)
+    with torch.no_grad():
+        model.classifier.net[-1].bias.fill_(classifier_bias)
+        model.regressor.net[-1].weight.mul_(0.2)  # about half the proposals in the box
+    model.eval()
+    xs = np.random.default_rng(1).uniform(-1.0, 1.0, (200, 3))
+    ours, theirs = np.random.default_rng(2), np.random.default_rng(2)
+    drawn = []
+    for x in np.repeat(xs, 2, axis=0):  # each x twice: the second call reuses the regression
+        params, tries = model.sample(x, ours)
+        expected, expected_tries = score_all_reference(model, x, theirs)
+        assert tries == expected_tries
+        np.testing.assert_array_equal(params, expected)
+        drawn.append(tries)
+    # The cases the chunks must get right all occur: first chunk, later chunk, none accepted.
+    if classifier_bias == 0.0:
+        assert min(drawn) == 1 and max(drawn) > 8
+
+
+def test_nsrt_regression_is_recomputed_when_the_weights_change():
+    import torch
+
+    model = NSRTModel(2, 1, [-1.0], [1.0], {"hidden_dim": 8})
+    model.eval()
+    x = np.array([0.3, -0.2])
+    before = model.sample(x, np.random.default_rng(0))[0]
+    with torch.no_grad():
+        for param in model.regressor.parameters():
+            param.add_(0.5)
+    after = model.sample(x, np.random.default_rng(0))[0]
+    assert not np.array_equal(before, after)
+    np.testing.assert_array_equal(after, score_all_reference(model, x, np.random.default_rng(0))[0])
+
+
 def test_base_sampler_setting():
     domain = ToyDomain(2)
     assert isinstance(make_base_sampler(domain, "auto"), UniformSampler)
