@@ -289,9 +289,12 @@ def _read_json(path: Path) -> dict[str, Any] | None:
 # ----- collect ----------------------------------------------------------------------------
 def small_files(folder: Path) -> list[Path]:
     """The files of a job folder that a study keeps (no banks, stores, caches, workspace)."""
-    found = [folder / name for name in SMALL_FILES if (folder / name).is_file()]
+    found: list[Path] = []
+    for name in SMALL_FILES:  # a study's own copy may hold a large .jsonl gzipped
+        found += [p for p in (folder / name, folder / f"{name}.gz") if p.is_file()]
     for pattern in SMALL_PATTERNS:
         found += sorted(p for p in folder.glob(pattern) if p.is_file())
+        found += sorted(p for p in folder.glob(f"{pattern}.gz") if p.is_file())
     return found
 
 

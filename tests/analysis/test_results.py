@@ -264,6 +264,20 @@ def test_large_files_are_kept_gzipped_and_read_back(tmp_path, monkeypatch):
     )
 
 
+def test_a_study_folder_collects_into_another_with_its_gzipped_files(tmp_path, monkeypatch):
+    monkeypatch.setattr(results, "GZIP_ABOVE_BYTES", 100)
+    first, second = tmp_path / "first", tmp_path / "second"
+    results.main(["collect", str(lifelong_multirun(tmp_path / "multirun")), str(first)])
+    folder = next(first.glob("uniform_seed0_*"))
+    results.main(["collect", str(folder), str(second)])  # one committed job, into a new study
+    copy = second / folder.name
+    assert sorted(p.name for p in copy.iterdir()) == sorted(p.name for p in folder.iterdir())
+    assert (copy / "metrics.jsonl.gz").read_bytes() == (folder / "metrics.jsonl.gz").read_bytes()
+    assert out_of(lifelong.main, second, out=tmp_path / "a", name="lifelong.md") == out_of(
+        lifelong.main, folder, out=tmp_path / "b", name="lifelong.md"
+    )
+
+
 def test_status_lists_done_and_remaining_results(tmp_path, capsys):
     multirun = lifelong_multirun(tmp_path / "multirun")
     study = tmp_path / "study"
