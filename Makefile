@@ -7,7 +7,7 @@ export WANDB_MODE ?= offline
 
 .PHONY: setup run solve test lint format check-install bench calibrate calibrate-household \
 	gallery gallery-household lifelong-small lifelong-small-competence lifelong-small-scene \
-	lifelong-paper lifelong-household study-small clean \
+	lifelong-paper lifelong-household lifelong-household-paper-epochs study-small clean \
 	results-collect results-status
 
 setup: $(STAMP)
@@ -82,8 +82,8 @@ gallery-household: setup
 
 # The lifelong results of the README: the `small` preset, 3 seeds each: uniform; the mixture
 # with replay, finetune (with the forgetting evaluation) and retrain; the single-model methods
-# generic and specialized with replay. NSRT + replay (about 1 ms a sample here, 2x the others;
-# docs/performance.md) runs on LIFELONG_SEEDS_SHORT (=0,1,2 for every seed).
+# generic and specialized with replay; NSRT + replay (about 1 ms a sample here, 2x the others;
+# docs/performance.md). LIFELONG_SEEDS_SHORT: the seeds of the one-seed variants below.
 LIFELONG_DIR ?= multirun/lifelong_small
 LIFELONG_SEEDS ?= 0,1,2
 LIFELONG_SEEDS_SHORT ?= 0
@@ -99,7 +99,7 @@ lifelong-small: setup
 		lifelong.forgetting_eval=true hydra.sweep.dir=$(LIFELONG_DIR)/mixture_finetune
 	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=$(LIFELONG_SINGLES) strategy=replay \
 		hydra.sweep.dir=$(LIFELONG_DIR)/single_models
-	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS_SHORT) sampler=nsrt strategy=replay \
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=nsrt strategy=replay \
 		hydra.sweep.dir=$(LIFELONG_DIR)/nsrt
 	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
 
@@ -152,6 +152,17 @@ lifelong-household: setup
 	$(HOUSEHOLD_SWEEP) sampler=mixture strategy=replay sampler/weighting=competence \
 		model.epochs=300 model.replay_epochs=30 hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/mixture_competence
 	$(PY) -m tamp_ll.analysis.lifelong $(HOUSEHOLD_LIFELONG_DIR)
+
+# The household stream at the paper's epochs (1,000 from scratch, 100 per replay update, the
+# config default): the geometric mixture and competence_plan + scene, each with replay. The
+# hand-crafted sampler trains nothing, so its jobs are lifelong_household_pinned's.
+HOUSEHOLD_PAPER_DIR ?= multirun/lifelong_household_paper_epochs
+lifelong-household-paper-epochs: setup
+	$(HOUSEHOLD_SWEEP) sampler=mixture strategy=replay hydra.sweep.dir=$(HOUSEHOLD_PAPER_DIR)/mixture
+	$(HOUSEHOLD_SWEEP) sampler=mixture strategy=replay sampler/weighting=competence_plan features=scene \
+		hydra.sweep.dir=$(HOUSEHOLD_PAPER_DIR)/mixture_plan_scene
+	$(PY) -m tamp_ll.analysis.lifelong $(HOUSEHOLD_PAPER_DIR) \
+		$(wildcard docs/results/lifelong_household_pinned/handcrafted_seed*)
 
 # The offline study, small preset (and the weighting ablations), then their tables.
 # STUDY_SEEDS=0,1,2 gives the preset's 3 trials (about 3x the time). At K = 200 the NSRT
