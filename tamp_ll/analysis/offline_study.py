@@ -199,6 +199,10 @@ def domain_markdown(table: dict[str, dict[int, Cell]]) -> str:
     return "\n".join(lines)
 
 
+# The figure's y axis turns logarithmic where the largest cell exceeds the smallest this many times.
+LOG_Y_ABOVE_RATIO = 3.0
+
+
 def plot(table: dict[str, dict[int, Cell]], path: Path) -> None:
     """Samples per attempted problem against K (log x), one line per sampler, s.e. bands."""
     fig, ax = plt.subplots(figsize=(6.0, 4.0), dpi=150)
@@ -211,6 +215,9 @@ def plot(table: dict[str, dict[int, Cell]], path: Path) -> None:
         ax.plot(ks, y, style, marker="o", ms=3, label=sampler, color=color)
         ax.fill_between(ks, y - se, y + se, alpha=0.2, color=color, lw=0)
     ax.set_xscale("log")
+    means = [c.samples for cells in table.values() for c in cells.values()]
+    if means and max(means) > LOG_Y_ABOVE_RATIO * min(means):
+        ax.set_yscale("log")  # a baseline far above the rest (NSRT) would flatten their lines
     ax.set_xlabel("K (training problems per domain)")
     ax.set_ylabel("samples per attempted problem")
     ax.spines[["top", "right"]].set_visible(False)
