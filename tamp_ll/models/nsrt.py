@@ -212,10 +212,8 @@ class NSRTModel(nn.Module):
         xs, mean, std = self.regression(x, state)
         proposals = mean + std * rng.standard_normal((tries, len(mean)))
         in_box = np.flatnonzero(np.all(np.abs(proposals) <= 1.0, axis=1))
-        if not bool(self.has_classifier):  # no failed samples seen yet: accept any in-box one
-            if in_box.size:
-                return self.to_box(proposals[in_box[0]]), int(in_box[0]) + 1
-            return self.to_box(np.clip(mean, -1.0, 1.0)), tries
+        if in_box.size and not bool(self.has_classifier):  # no failed samples seen: accept
+            return self.to_box(proposals[in_box[0]]), int(in_box[0]) + 1
         scores = np.full(tries, -1.0)
         for rows in (in_box[:FIRST_CHUNK], in_box[FIRST_CHUNK:]):
             if not rows.size:
@@ -251,10 +249,7 @@ class NSRTModel(nn.Module):
         """
         key = np.asarray(x, dtype=float).tobytes()
         versions = tensor_versions(state.regression_inputs)
-        if state.last_answer is not None and (key, versions) == (
-            state.last_key,
-            state.last_versions,
-        ):
+        if key == state.last_key and versions == state.last_versions and state.last_answer:
             return state.last_answer
         xs = self.scale_x(x)
         mean, log_var = self.regressor(xs)
