@@ -27,7 +27,7 @@ import numpy as np
 
 from tamp_ll.analysis.methods import BASELINES, method_color
 from tamp_ll.analysis.results import Discovery, discover, read_jsonl
-from tamp_ll.analysis.stats import mean_se
+from tamp_ll.analysis.stats import matched_ratio, mean_se
 from tamp_ll.core.io import outputs_line
 
 
@@ -88,6 +88,11 @@ class MethodCurves:
     def mean_y(self) -> np.ndarray:
         """Cumulative seed-mean problems solved."""
         return np.cumsum(self.solved.mean(axis=0))
+
+    @property
+    def per_seed(self) -> dict[int, float]:
+        """Seed -> mean samples per attempted problem."""
+        return {seed: float(row.mean()) for seed, row in zip(self.seeds, self.samples, strict=True)}
 
     @property
     def stderr_y(self) -> np.ndarray:
@@ -190,14 +195,14 @@ def markdown_table(curves: dict[str, MethodCurves]) -> str:
         "| total samples (mean ± s.e.) | gradient steps | training (s) |",
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
-    base_per_problem = None if baseline is None else float(baseline.samples.mean())
     for method, c in curves.items():
         totals = c.samples.sum(axis=1)
         per_problem, per_problem_se = mean_se(totals / c.samples.shape[1])
         total, total_se = mean_se(totals)
         solved, solved_se = mean_se(c.solved.sum(axis=1))
         at = "-" if budget is None else f"{c.solved_at(budget):.1f}"
-        ratio = "-" if not base_per_problem else f"{per_problem / base_per_problem:.2f}x"
+        matched = None if baseline is None else matched_ratio(c.per_seed, baseline.per_seed)
+        ratio = "-" if matched is None else f"{matched:.2f}x"
         steps = f"{np.mean(c.gradient_steps):,.0f}" if c.gradient_steps else "-"
         seconds = f"{np.mean(c.training_s):,.0f}" if c.training_s else "-"
         lines.append(

@@ -27,7 +27,7 @@ import numpy as np
 
 from tamp_ll.analysis.methods import features_suffix, method_color
 from tamp_ll.analysis.results import Discovery, discover
-from tamp_ll.analysis.stats import mean_se
+from tamp_ll.analysis.stats import matched_ratio, mean_se
 from tamp_ll.core.io import outputs_line
 
 # Tables B.1 and B.2 of the paper: (samples per attempted problem, solved %) by K.
@@ -55,6 +55,7 @@ class Cell:
     per_solved: float | None  # mean samples per solved problem (domain-averaged)
     per_solved_se: float | None
     per_domain: tuple[tuple[str, float], ...] = ()  # (domain, trial-mean samples per attempted)
+    by_seed: tuple[tuple[int, float], ...] = ()  # (seed, domain-averaged samples per attempted)
 
 
 def read_study(source: Path | Sequence[Path] | Discovery) -> dict[str, dict[int, Cell]]:
@@ -92,8 +93,9 @@ def read_study(source: Path | Sequence[Path] | Discovery) -> dict[str, dict[int,
         per_domain = tuple(
             (d, float(np.mean(v))) for d, v in sorted(by_domain[(sampler, k)].items())
         )
+        seeds = tuple(sorted((seed, r[0]) for seed, r in by_seed.items()))
         table[sampler][k] = Cell(len(rows), samples, samples_se, solved, solved_se, per_solved,
-                                 per_solved_se, per_domain)  # fmt: skip
+                                 per_solved_se, per_domain, seeds)  # fmt: skip
     rank = {name: i for i, name in enumerate(ORDER)}
     return dict(sorted(table.items(), key=lambda item: (rank.get(item[0], len(rank)), item[0])))
 
@@ -152,8 +154,8 @@ def ratio_markdown(table: dict[str, dict[int, Cell]]) -> str:
     uniform = table.get("uniform", {})
     head = " | ".join(f"K={k:,} (ours) | K={k:,} (paper)" for k in ks)
     lines = [
-        "Samples per attempted problem as a ratio to uniform's at the same K (solved % in "
-        "parentheses); the paper's from its Tables B.1-B.2.",
+        "Samples per attempted problem as a ratio to uniform's at the same K, on the trials "
+        "both ran (solved % in parentheses); the paper's from its Tables B.1-B.2.",
         "",
         f"| sampler | {head} |",
         "|---|" + "---|" * (2 * len(ks)),
@@ -162,8 +164,10 @@ def ratio_markdown(table: dict[str, dict[int, Cell]]) -> str:
         parts = []
         for k in ks:
             c, u = cells.get(k), uniform.get(k)
-            parts.append("-" if c is None or u is None or u.samples == 0
-                         else f"{c.samples / u.samples:.2f}x ({c.solved:.0f}%)")  # fmt: skip
+            ratio = (
+                None if c is None or u is None else matched_ratio(dict(c.by_seed), dict(u.by_seed))
+            )
+            parts.append("-" if ratio is None else f"{ratio:.2f}x ({c.solved:.0f}%)")
             if sampler == "uniform":
                 parts.append(f"1.00x ({PAPER_UNIFORM[1]:.0f}%)")
                 continue

@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from tamp_ll.analysis import offline_study
+from tamp_ll.analysis import offline_study, stats
 
 
 def write(folder, k, seed, samplers):
@@ -74,3 +74,23 @@ def test_ratio_and_per_domain_tables_from_hand_made_trials(tmp_path):
     domains = offline_study.domain_markdown(table)
     assert "| sampler | books | cups |" in domains
     assert "| mixture@competence | 900 | 2,100 |" in domains
+
+
+def test_ratio_divides_by_uniform_on_the_same_trials_only(tmp_path):
+    # Uniform on seeds 0 and 1 (4000, 2000); nsrt on seed 0 only (6000): 1.50x, not 6000/3000.
+    write(tmp_path / "0", 50, 0, {"uniform": {"books": (4000, 0.5, 900)},
+                                  "nsrt": {"books": (6000, 0.2, 900)}})  # fmt: skip
+    write(tmp_path / "1", 50, 1, {"uniform": {"books": (2000, 0.9, 900)}})
+    write(tmp_path / "2", 50, 2, {"generic": {"books": (1000, 0.9, 900)}})
+    table = offline_study.read_study(tmp_path)
+    assert table["uniform"][50].by_seed == ((0, 4000.0), (1, 2000.0))
+    ratios = offline_study.ratio_markdown(table)
+    assert "| nsrt | 1.50x (20%) | 2.77x (23%) |" in ratios
+    assert "| generic | - | 0.83x (90%) |" in ratios  # no trial in common with uniform
+
+
+def test_matched_ratio_uses_the_seeds_both_have():
+    assert stats.matched_ratio({0: 6000.0}, {0: 4000.0, 1: 2000.0}) == 1.5
+    assert stats.matched_ratio({0: 1.0, 2: 3.0}, {2: 2.0}) == 1.5
+    assert stats.matched_ratio({2: 1.0}, {0: 4000.0}) is None
+    assert stats.matched_ratio({0: 1.0}, {0: 0.0}) is None

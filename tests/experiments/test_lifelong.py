@@ -227,6 +227,12 @@ def test_aggregating_hand_made_runs(tmp_path):
     assert (
         table[3] == "| uniform | 2 | 150 ± 50 | 1.00x | 1.5 | 0.8 | 1.5 ± 0.5 | 300 ± 100 | - | - |"
     )
+    # A method on seed 1 alone is compared with seed 1's uniform (200 a problem), not 150.
+    fake("g1", "generic+replay", 1, [100, 100], [1, 1])
+    table = analysis.markdown_table(analysis.read_runs(tmp_path)).splitlines()
+    assert next(r for r in table if r.startswith("| generic+replay |")).startswith(
+        "| generic+replay | 1 | 100 ± 0 | 0.50x |"
+    )
     analysis.main([str(tmp_path)])
     assert (tmp_path / "lifelong.png").exists() and (tmp_path / "lifelong.md").exists()
     only_seed_1 = analysis.read_runs(tmp_path, seeds=[1])
