@@ -93,9 +93,9 @@ def read_study(source: Path | Sequence[Path] | Discovery) -> dict[str, dict[int,
         per_domain = tuple(
             (d, float(np.mean(v))) for d, v in sorted(by_domain[(sampler, k)].items())
         )
-        seeds = tuple(sorted((seed, r[0]) for seed, r in by_seed.items()))
+        per_seed = tuple(sorted((seed, r[0]) for seed, r in by_seed.items()))
         table[sampler][k] = Cell(len(rows), samples, samples_se, solved, solved_se, per_solved,
-                                 per_solved_se, per_domain, seeds)  # fmt: skip
+                                 per_solved_se, per_domain, per_seed)  # fmt: skip
     rank = {name: i for i, name in enumerate(ORDER)}
     return dict(sorted(table.items(), key=lambda item: (rank.get(item[0], len(rank)), item[0])))
 
