@@ -207,6 +207,13 @@ def domain_markdown(table: dict[str, dict[int, Cell]]) -> str:
 LOG_Y_ABOVE_RATIO = 3.0
 
 
+def line_style(sampler: str) -> tuple[str | None, str]:
+    """A sampler's colour and line style; a weighting variant (`mixture@competence`) is dashed
+    in its base sampler's colour."""
+    base, _, weighting = sampler.partition("@")
+    return method_color(base), "--" if weighting else "-"
+
+
 def plot(table: dict[str, dict[int, Cell]], path: Path) -> None:
     """Samples per attempted problem against K (log x), one line per sampler, s.e. bands."""
     fig, ax = plt.subplots(figsize=(6.0, 4.0), dpi=150)
@@ -214,8 +221,7 @@ def plot(table: dict[str, dict[int, Cell]], path: Path) -> None:
         ks = sorted(cells)
         y = np.array([cells[k].samples for k in ks])
         se = np.array([cells[k].samples_se for k in ks])
-        color = None if "@" in sampler else method_color(sampler)
-        style = "--" if "@" in sampler else "-"
+        color, style = line_style(sampler)
         ax.plot(ks, y, style, marker="o", ms=3, label=sampler, color=color)
         ax.fill_between(ks, y - se, y + se, alpha=0.2, color=color, lw=0)
     ax.set_xscale("log")

@@ -94,3 +94,10 @@ def test_matched_ratio_uses_the_seeds_both_have():
     assert stats.matched_ratio({0: 1.0, 2: 3.0}, {2: 2.0}) == 1.5
     assert stats.matched_ratio({2: 1.0}, {0: 4000.0}) is None
     assert stats.matched_ratio({0: 1.0}, {0: 0.0}) is None
+
+
+def test_a_weighting_variant_is_dashed_in_its_base_samplers_colour() -> None:
+    mixture_color, mixture_style = offline_study.line_style("mixture")
+    assert mixture_style == "-" and mixture_color is not None
+    assert offline_study.line_style("mixture@competence") == (mixture_color, "--")
+    assert offline_study.line_style("cd_mixture@competence")[0] != mixture_color
