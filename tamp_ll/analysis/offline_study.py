@@ -47,7 +47,6 @@ ORDER = ("uniform", "nsrt", "specialized", "generic", "mixture", "cd_generic", "
 class Cell:
     """One sampler at one K over the trials: mean ± s.e. of the domain-averaged numbers."""
 
-    trials: int
     samples: float
     samples_se: float
     solved: float  # percent
@@ -56,6 +55,11 @@ class Cell:
     per_solved_se: float | None
     per_domain: tuple[tuple[str, float], ...] = ()  # (domain, trial-mean samples per attempted)
     by_seed: tuple[tuple[int, float], ...] = ()  # (seed, domain-averaged samples per attempted)
+
+    @property
+    def trials(self) -> int:
+        """How many trials (seeds) the cell averages."""
+        return len(self.by_seed)
 
 
 def read_study(source: Path | Sequence[Path] | Discovery) -> dict[str, dict[int, Cell]]:
@@ -94,7 +98,7 @@ def read_study(source: Path | Sequence[Path] | Discovery) -> dict[str, dict[int,
             (d, float(np.mean(v))) for d, v in sorted(by_domain[(sampler, k)].items())
         )
         per_seed = tuple(sorted((seed, r[0]) for seed, r in by_seed.items()))
-        table[sampler][k] = Cell(len(rows), samples, samples_se, solved, solved_se, per_solved,
+        table[sampler][k] = Cell(samples, samples_se, solved, solved_se, per_solved,
                                  per_solved_se, per_domain, per_seed)  # fmt: skip
     rank = {name: i for i, name in enumerate(ORDER)}
     return dict(sorted(table.items(), key=lambda item: (rank.get(item[0], len(rank)), item[0])))
