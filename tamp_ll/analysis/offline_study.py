@@ -14,7 +14,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections import defaultdict
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -55,6 +55,8 @@ class Cell:
     per_solved_se: float | None
     per_domain: tuple[tuple[str, float], ...] = ()  # (domain, trial-mean samples per attempted)
     by_seed: tuple[tuple[int, float], ...] = ()  # (seed, domain-averaged samples per attempted)
+    # (domain, failed, attempted, samples spent on the solved ones), summed over the trials
+    tallies: tuple[tuple[str, int, int, float], ...] = ()
 
     @property
     def trials(self) -> int:
@@ -69,6 +71,9 @@ def read_study(source: Path | Sequence[Path] | Discovery) -> dict[str, dict[int,
     trials: dict[tuple[str, int], dict[int, tuple[float, float, float | None]]] = defaultdict(dict)
     by_domain: dict[tuple[str, int], dict[str, list[float]]] = defaultdict(
         lambda: defaultdict(list)
+    )
+    tallied: dict[tuple[str, int], dict[str, np.ndarray]] = defaultdict(
+        lambda: defaultdict(lambda: np.zeros(3))
     )
     for r in found.results:
         summary = r.job.summary
@@ -87,6 +92,9 @@ def read_study(source: Path | Sequence[Path] | Discovery) -> dict[str, dict[int,
                                        mean_per_solved)  # fmt: skip
         for domain, d in domains.items():
             by_domain[(row, k)][domain].append(float(d["mean_samples_per_attempted"]))
+            solved_samples = d["num_solved"] * (d["mean_samples_per_solved"] or 0.0)
+            tallied[(row, k)][domain] += (d["num_problems"] - d["num_solved"],
+                                          d["num_problems"], solved_samples)  # fmt: skip
     table: dict[str, dict[int, Cell]] = defaultdict(dict)
     for (sampler, k), by_seed in trials.items():
         rows = list(by_seed.values())
@@ -98,8 +106,11 @@ def read_study(source: Path | Sequence[Path] | Discovery) -> dict[str, dict[int,
             (d, float(np.mean(v))) for d, v in sorted(by_domain[(sampler, k)].items())
         )
         per_seed = tuple(sorted((seed, r[0]) for seed, r in by_seed.items()))
+        tallies = tuple(
+            (d, int(v[0]), int(v[1]), float(v[2])) for d, v in sorted(tallied[(sampler, k)].items())
+        )
         table[sampler][k] = Cell(samples, samples_se, solved, solved_se, per_solved,
-                                 per_solved_se, per_domain, per_seed)  # fmt: skip
+                                 per_solved_se, per_domain, per_seed, tallies)  # fmt: skip
     rank = {name: i for i, name in enumerate(ORDER)}
     return dict(sorted(table.items(), key=lambda item: (rank.get(item[0], len(rank)), item[0])))
 
@@ -182,14 +193,15 @@ def ratio_markdown(table: dict[str, dict[int, Cell]]) -> str:
     return "\n".join(lines)
 
 
-def domain_markdown(table: dict[str, dict[int, Cell]]) -> str:
-    """Per domain: samples per attempted problem (trial mean), one cell per K in order."""
+def _domain_table(table: dict[str, dict[int, Cell]], title: str,
+                  value: Callable[[Cell, str], str | None]) -> str:  # fmt: skip
+    """A sampler x domain table, each cell `value` at every K in order ("-" where missing)."""
     ks = sorted({k for cells in table.values() for k in cells})
     domains = sorted(
         {d for cells in table.values() for c in cells.values() for d, _ in c.per_domain}
     )
     lines = [
-        f"Per domain, samples per attempted problem (trial mean), K = {' / '.join(map(str, ks))}:",
+        f"{title}, K = {' / '.join(map(str, ks))}:",
         "",
         f"| sampler | {' | '.join(domains)} |",
         "|---|" + "---:|" * len(domains),
@@ -197,14 +209,38 @@ def domain_markdown(table: dict[str, dict[int, Cell]]) -> str:
     for sampler, cells in table.items():
         parts = []
         for domain in domains:
-            values = []
-            for k in ks:
-                c = cells.get(k)
-                v = dict(c.per_domain).get(domain) if c is not None else None
-                values.append("-" if v is None else f"{v:,.0f}")
-            parts.append(" / ".join(values))
+            values = [value(cells[k], domain) if k in cells else None for k in ks]
+            parts.append(" / ".join("-" if v is None else v for v in values))
         lines.append(f"| {sampler} | {' | '.join(parts)} |")
     return "\n".join(lines)
+
+
+def domain_markdown(table: dict[str, dict[int, Cell]]) -> str:
+    """Per domain: samples per attempted problem (trial mean), one cell per K in order."""
+
+    def attempted(cell: Cell, domain: str) -> str | None:
+        v = dict(cell.per_domain).get(domain)
+        return None if v is None else f"{v:,.0f}"
+
+    return _domain_table(table, "Per domain, samples per attempted problem (trial mean)", attempted)
+
+
+def failure_markdown(table: dict[str, dict[int, Cell]]) -> str:
+    """Per domain: failed of attempted problems and samples per solved one, over all trials."""
+
+    def failed(cell: Cell, domain: str) -> str | None:
+        tally = {d: (f, n) for d, f, n, _ in cell.tallies}.get(domain)
+        return None if tally is None else f"{tally[0]}/{tally[1]}"
+
+    def per_solved(cell: Cell, domain: str) -> str | None:
+        tally = {d: (n - f, s) for d, f, n, s in cell.tallies}.get(domain)
+        return None if tally is None or tally[0] == 0 else f"{tally[1] / tally[0]:,.0f}"
+
+    return "\n\n".join((
+        _domain_table(table, "Per domain, failed of attempted test problems (all trials)", failed),
+        _domain_table(table, "Per domain, samples per solved problem (pooled over the trials)",
+                      per_solved),
+    ))  # fmt: skip
 
 
 # The figure's y axis turns logarithmic where the largest cell exceeds the smallest this many times.
@@ -263,7 +299,9 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
         print(found.note(), file=sys.stderr)
     out = args.out or args.dirs[0]
     out.mkdir(parents=True, exist_ok=True)
-    text = "\n\n".join((markdown(table), ratio_markdown(table), domain_markdown(table)))
+    text = "\n\n".join(
+        (markdown(table), ratio_markdown(table), domain_markdown(table), failure_markdown(table))
+    )
     (out / "table.md").write_text(text + "\n")
     plot(table, out / "samples_vs_K.png")
     print(text)

@@ -8,7 +8,8 @@ import pytest
 from tamp_ll.analysis import offline_study, stats
 
 
-def write(folder, k, seed, samplers):
+def write(folder, k, seed, samplers, num_problems=10):
+    """A summary.json as an offline job leaves it; each domain has `num_problems` tests."""
     folder.mkdir(parents=True)
     summary = {
         "experiment": "offline",
@@ -22,6 +23,8 @@ def write(folder, k, seed, samplers):
                         "mean_samples_per_attempted": s,
                         "solve_rate": r,
                         "mean_samples_per_solved": p,
+                        "num_problems": num_problems,
+                        "num_solved": round(r * num_problems),
                     }
                     for domain, (s, r, p) in domains.items()
                 }
@@ -101,3 +104,16 @@ def test_a_weighting_variant_is_dashed_in_its_base_samplers_colour() -> None:
     assert mixture_style == "-" and mixture_color is not None
     assert offline_study.line_style("mixture@competence") == (mixture_color, "--")
     assert offline_study.line_style("cd_mixture@competence")[0] != mixture_color
+
+
+def test_failure_tables_sum_the_trials_and_pool_the_solved_samples(tmp_path):
+    # books: trial 0 9 of 10 solved at 800 each, trial 1 6 of 10 at 900 -> 5/20 failed and
+    # (9 * 800 + 6 * 900) / 15 = 840 per solved; cups trial 0 solves none of its 10.
+    write(
+        tmp_path / "0", 50, 0, {"mixture": {"books": (1000, 0.9, 800), "cups": (10000, 0.0, None)}}
+    )
+    write(tmp_path / "1", 50, 1, {"mixture": {"books": (4000, 0.6, 900), "cups": (4000, 0.6, 900)}})
+    text = offline_study.failure_markdown(offline_study.read_study(tmp_path))
+    failed, per_solved = text.split("Per domain, samples per solved problem")
+    assert "| mixture | 5/20 | 14/20 |" in failed
+    assert "| mixture | 840 | 900 |" in per_solved  # cups: trial 1's 6 solves only

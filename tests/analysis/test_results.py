@@ -75,7 +75,8 @@ def offline_job(folder, k, seed, samplers, **changes):
     summary = {
         "experiment": "offline", "domain": "suite_2d", "num_train_problems": k, "seed": seed,
         "samplers": {name: {"domains": {"books": {"mean_samples_per_attempted": s,
-                                                  "solve_rate": 0.5, "mean_samples_per_solved": s}}}
+                                                  "solve_rate": 0.5, "mean_samples_per_solved": s,
+                                                  "num_problems": 20, "num_solved": 10}}}
                      for name, s in samplers.items()},
     }  # fmt: skip
     run_config = config(seed, offline={"num_train_problems": k, "eval_samplers": list(samplers),
