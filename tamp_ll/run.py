@@ -20,14 +20,29 @@ def pin_hash_seed() -> None:
     os.execv(sys.executable, [sys.executable, *sys.orig_argv[1:]])
 
 
+EXIT_INTERRUPTED = 130
+
+
+def interrupted_before_start() -> None:
+    """A signal during start-up (the imports take seconds): one line, exit 130."""
+    print("interrupted before the run started", file=sys.stderr)
+    os._exit(EXIT_INTERRUPTED)  # nothing is written yet; skip the half-imported teardown
+
+
 if __name__ == "__main__":
     pin_hash_seed()
+    from tamp_ll.core.interrupts import install_signal_handlers
 
-from tamp_ll.config.schema import register_schemas  # noqa: E402
-from tamp_ll.experiments.launch import main  # noqa: E402
+    install_signal_handlers()  # before the seconds of imports below, and before any write
 
-# Schemas and the `${run_id:}` resolver must exist before Hydra composes (joblib workers too).
-register_schemas()
+try:
+    from tamp_ll.config.schema import register_schemas
+    from tamp_ll.experiments.launch import main
+
+    # Schemas and the `${run_id:}` resolver must exist before Hydra composes (joblib workers).
+    register_schemas()
+except KeyboardInterrupt:
+    interrupted_before_start()
 
 if __name__ == "__main__":
     main()

@@ -25,7 +25,7 @@ ALLOWED = {
         "config",
         "analysis",
     },
-    "run": {"config", "experiments"},
+    "run": {"core", "config", "experiments"},
     "conf": set(),
 }
 

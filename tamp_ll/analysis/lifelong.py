@@ -25,6 +25,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from tamp_ll.analysis.cli import BadInput, OneLineParser, check_dirs, check_out_dir, refuse
 from tamp_ll.analysis.methods import BASELINES, method_color
 from tamp_ll.analysis.results import Discovery, discover, read_jsonl
 from tamp_ll.analysis.stats import matched_ratio, mean_se
@@ -120,6 +121,19 @@ def _summaries(
     ]
 
 
+def metrics_records(path: Path) -> list[dict[str, Any]]:
+    """A finished run's metrics.jsonl: at least one problem, each with its samples and solved
+    flag (BadInput naming the file otherwise: a table from it would be wrong or crash)."""
+    records = read_jsonl(path)
+    if not records:
+        raise BadInput(f"{path} holds no problem: the run's metrics are missing")
+    for number, record in enumerate(records, start=1):
+        samples, solved = record.get("num_samples"), record.get("solved")
+        if not isinstance(samples, int | float) or not isinstance(solved, bool | int):
+            raise BadInput(f"{path} line {number} has no numeric num_samples and solved")
+    return records
+
+
 def read_runs(
     source: Path | Sequence[Path] | Discovery, seeds: Sequence[int] | None = None
 ) -> dict[str, MethodCurves]:
@@ -128,12 +142,17 @@ def read_runs(
     groups: dict[str, list[tuple[int, list[dict[str, Any]], list[str]]]] = defaultdict(list)
     training: dict[tuple[str, int], tuple[int, float]] = {}
     for folder, summary in _summaries(source, seeds):
-        records = read_jsonl(folder / "metrics.jsonl")
+        records = metrics_records(folder / "metrics.jsonl")
         groups[summary["method"]].append((summary["seed"], records, summary["domain_order"]))
         if (folder / "cycles.jsonl").exists() or (folder / "cycles.jsonl.gz").exists():
             cycles = read_jsonl(folder / "cycles.jsonl")
-            steps = sum(int(c.get("gradient_steps", 0)) for c in cycles)
-            seconds = sum(float(m.get("seconds", 0.0)) for c in cycles for m in c.get("models", []))
+            try:
+                steps = sum(int(c.get("gradient_steps", 0)) for c in cycles)
+                seconds = sum(
+                    float(m.get("seconds", 0.0)) for c in cycles for m in c.get("models", [])
+                )
+            except (AttributeError, TypeError, ValueError) as exc:
+                raise BadInput(f"{folder / 'cycles.jsonl'}: unexpected record ({exc})") from exc
             training[(summary["method"], int(summary["seed"]))] = (steps, seconds)
     curves = {}
     for method, runs in sorted(groups.items()):
@@ -285,17 +304,17 @@ def forgetting_rows(
     """Per method, per seed: mean samples per problem on the old domains (every domain but the
     last of the order) right after their block and at the end of the stream."""
     rows: dict[str, list[dict[str, float]]] = defaultdict(list)
-    for _, summary in _summaries(source, seeds):
+    for folder, summary in _summaries(source, seeds):
         forgetting = summary.get("forgetting")
         if not forgetting:
             continue
         old = [d for d in summary["domain_order"][:-1] if d in forgetting]
         if not old:
             continue
-        after = float(np.mean([forgetting[d]["after_learning"] for d in old]))
-        end = float(np.mean([forgetting[d]["at_end"] for d in old]))
-        rows[summary["method"]].append(
-            {
+        try:
+            after = float(np.mean([forgetting[d]["after_learning"] for d in old]))
+            end = float(np.mean([forgetting[d]["at_end"] for d in old]))
+            row = {
                 "seed": summary["seed"],
                 "after": after,
                 "end": end,
@@ -304,7 +323,9 @@ def forgetting_rows(
                     forgetting[d]["at_end"] / forgetting[d]["after_learning"] - 1.0 for d in old
                 ),  # fmt: skip
             }
-        )
+        except (KeyError, TypeError, ZeroDivisionError) as exc:
+            raise BadInput(f"{folder / 'summary.json'}: unexpected forgetting entry") from exc
+        rows[summary["method"]].append(row)
     return dict(sorted(rows.items()))
 
 
@@ -327,44 +348,55 @@ def forgetting_markdown(rows: dict[str, list[dict[str, float]]]) -> str:
     return "\n".join(lines)
 
 
+def seed_list(text: str) -> tuple[int, ...]:
+    """`--seeds`: comma-separated non-negative integers (argparse's type)."""
+    parts = [part.strip() for part in text.split(",")]
+    if not all(part.isascii() and part.isdigit() for part in parts):  # also "" and "0,,1"
+        raise argparse.ArgumentTypeError(
+            f"expected comma-separated non-negative integers (0,1,2), got {text!r}"
+        )
+    return tuple(int(part) for part in parts)
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     """Write lifelong.png and lifelong.md into the first directory (or --out)."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = OneLineParser(description=__doc__.splitlines()[0])
     parser.add_argument("dirs", type=Path, nargs="+", metavar="DIR",
                         help="multirun dirs and docs/results/<study> folders")  # fmt: skip
-    parser.add_argument("--out", type=Path, default=None, help="default: the first DIR")
+    out_help = "default: the first DIR; made if new (its parent must exist)"
+    parser.add_argument("--out", type=Path, default=None, help=out_help)
     parser.add_argument(
-        "--seeds", type=str, default=None, help="comma-separated seeds to keep (default: all)"
+        "--seeds", type=seed_list, default=None, help="comma-separated seeds to keep (default: all)"
     )
     args = parser.parse_args(argv)
-    seeds = None if args.seeds is None else [int(s) for s in args.seeds.split(",")]
-    missing = [str(d) for d in args.dirs if not d.is_dir()]
-    if missing:
-        parser.exit(2, f"error: no such directory: {', '.join(missing)}\n")
+    seeds = args.seeds
     try:
+        check_dirs(args.dirs)
+        out = check_out_dir(args.out or args.dirs[0], ("lifelong.png", "lifelong.md"))
         found = discover(args.dirs, ("lifelong",))
         curves = read_runs(found, seeds)
-    except ValueError as exc:  # mixed configs under one method, runs of different lengths
-        parser.exit(2, f"error: {exc}\n")
+        forgetting = forgetting_rows(found, seeds)
+    except ValueError as exc:  # unreadable jobs, mixed configs, runs of different lengths
+        refuse(str(exc))
     if not curves:
-        parser.exit(2, f"error: no finished lifelong run under {', '.join(map(str, args.dirs))}\n")
+        of = "" if seeds is None else f" of seeds {','.join(map(str, seeds))}"
+        refuse(f"no finished lifelong run{of} under {', '.join(map(str, args.dirs))}")
     if found.note():
         print(found.note(), file=sys.stderr)
-    out = args.out or args.dirs[0]
-    plot_methods(curves, out / "lifelong.png")
     table = markdown_table(curves)
     if any(len(set(d for run in c.domains for d in run)) > 1 for c in curves.values()):
         table += "\n\nPer domain:\n\n" + domain_markdown(curves)
         by_cycle = cycle_markdown(curves)
         if by_cycle:
             table += "\n\nBy cycle of each domain's block:\n\n" + by_cycle
-    forgetting = forgetting_rows(found, seeds)
     if forgetting:
         table += "\n\nForgetting (`lifelong.forgetting_eval=true` runs):\n\n"
         table += forgetting_markdown(forgetting)
-    (out / "lifelong.md").write_text(table + "\n")
+    folder = out.create()  # only now: every input was read
+    plot_methods(curves, folder / "lifelong.png")
+    (folder / "lifelong.md").write_text(table + "\n")
     print(table)
-    print(outputs_line(out, ("lifelong.png", "lifelong.md")))
+    print(outputs_line(folder, ("lifelong.png", "lifelong.md")))
 
 
 if __name__ == "__main__":

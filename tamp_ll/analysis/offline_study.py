@@ -11,7 +11,6 @@ average over the domains within a trial, then the spread across trials.
 
 from __future__ import annotations
 
-import argparse
 import sys
 from collections import defaultdict
 from collections.abc import Callable, Sequence
@@ -25,8 +24,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from tamp_ll.analysis.cli import BadInput, OneLineParser, check_dirs, check_out_dir, refuse
 from tamp_ll.analysis.methods import features_suffix, method_color
-from tamp_ll.analysis.results import Discovery, discover
+from tamp_ll.analysis.results import Discovery, Result, discover
 from tamp_ll.analysis.stats import matched_ratio, mean_se
 from tamp_ll.core.io import outputs_line
 
@@ -64,6 +64,42 @@ class Cell:
         return len(self.by_seed)
 
 
+# What each domain's result of a sampler holds (mean_samples_per_solved: None if none solved).
+DOMAIN_KEYS = (
+    "mean_samples_per_attempted",
+    "solve_rate",
+    "mean_samples_per_solved",
+    "num_problems",
+    "num_solved",
+)
+
+
+def _fits(key: str, value: Any) -> bool:
+    """A number (not a bool); mean_samples_per_solved may also be None (none solved)."""
+    if value is None:
+        return key == "mean_samples_per_solved"
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def sampler_domains(result: Result) -> dict[str, dict[str, Any]]:
+    """One sampler's per-domain results in an offline summary (a single-domain job's result
+    is its domain's); BadInput naming the summary where one is not as offline writes it."""
+    summary, path = result.job.summary, result.job.path / "summary.json"
+    entry = summary["samplers"][result.name]
+    if not isinstance(entry, dict):
+        raise BadInput(f"{path}: samplers.{result.name} is not an object")
+    domains = entry.get("domains") or {summary.get("domain", "domain"): entry}
+    if not isinstance(domains, dict):
+        raise BadInput(f"{path}: samplers.{result.name}.domains is not an object")
+    for name, d in domains.items():
+        if not isinstance(d, dict) or not all(_fits(key, d.get(key)) for key in DOMAIN_KEYS):
+            raise BadInput(
+                f"{path}: samplers.{result.name} domain {name!r} lacks numeric "
+                f"{', '.join(DOMAIN_KEYS)}"
+            )
+    return domains
+
+
 def read_study(source: Path | Sequence[Path] | Discovery) -> dict[str, dict[int, Cell]]:
     """sampler -> K -> Cell, from every finished offline job under `source` (multirun dirs or
     study folders, see `analysis.results`: one result per sampler, K and seed)."""
@@ -79,8 +115,7 @@ def read_study(source: Path | Sequence[Path] | Discovery) -> dict[str, dict[int,
         summary = r.job.summary
         if summary["experiment"] != "offline":
             continue  # a Discovery of other experiments too
-        k, result = int(summary["num_train_problems"]), summary["samplers"][r.name]
-        domains = result.get("domains") or {summary["domain"]: result}
+        k, domains = int(summary["num_train_problems"]), sampler_domains(r)
         row = r.name + features_suffix(r.job.features_group)
         samples = [d["mean_samples_per_attempted"] for d in domains.values()]
         solved = [100.0 * d["solve_rate"] for d in domains.values()]
@@ -280,32 +315,31 @@ def plot(table: dict[str, dict[int, Cell]], path: Path) -> None:
 
 def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     """Write table.md and samples_vs_K.png into the first directory (or --out)."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = OneLineParser(description=__doc__.splitlines()[0])
     parser.add_argument("dirs", type=Path, nargs="+", metavar="DIR",
                         help="multirun dirs and docs/results/<study> folders")  # fmt: skip
-    parser.add_argument("--out", type=Path, default=None, help="default: the first DIR")
+    out_help = "default: the first DIR; made if new (its parent must exist)"
+    parser.add_argument("--out", type=Path, default=None, help=out_help)
     args = parser.parse_args(argv)
-    missing = [str(d) for d in args.dirs if not d.is_dir()]
-    if missing:
-        parser.exit(2, f"error: no such directory: {', '.join(missing)}\n")
     try:
+        check_dirs(args.dirs)
+        out = check_out_dir(args.out or args.dirs[0], ("table.md", "samples_vs_K.png"))
         found = discover(args.dirs, ("offline",))
-    except ValueError as exc:  # mixed configs under one sampler and K
-        parser.exit(2, f"error: {exc}\n")
-    table = read_study(found)
+        table = read_study(found)
+    except ValueError as exc:  # unreadable jobs, mixed configs under one sampler and K
+        refuse(str(exc))
     if not table:
-        parser.exit(2, f"error: no finished offline run under {', '.join(map(str, args.dirs))}\n")
+        refuse(f"no finished offline run under {', '.join(map(str, args.dirs))}")
     if found.note():
         print(found.note(), file=sys.stderr)
-    out = args.out or args.dirs[0]
-    out.mkdir(parents=True, exist_ok=True)
     text = "\n\n".join(
         (markdown(table), ratio_markdown(table), domain_markdown(table), failure_markdown(table))
     )
-    (out / "table.md").write_text(text + "\n")
-    plot(table, out / "samples_vs_K.png")
+    folder = out.create()  # only now: every input was read
+    (folder / "table.md").write_text(text + "\n")
+    plot(table, folder / "samples_vs_K.png")
     print(text)
-    print(outputs_line(out, ("table.md", "samples_vs_K.png")))
+    print(outputs_line(folder, ("table.md", "samples_vs_K.png")))
     return table
 
 

@@ -5,8 +5,10 @@
         [--expect <plan.yaml>]
 
 `collect` copies the small files of every finished job (`run.json` status `finished`) into a
-folder of its own, `<label>_seed<S>_<job hash prefix>`; `status` lists which planned results
-of a study are done and which remain. The aggregators (`analysis.lifelong`,
+folder of its own, `<label>_seed<S>_<job hash prefix>` (the study dir is made if new; its
+parent must exist); `status` lists which planned results of a study are done and which
+remain. A damaged run.json, summary.json or metrics file is refused, naming the file, never
+skipped or counted. The aggregators (`analysis.lifelong`,
 `analysis.offline_study`) read jobs through `discover`, from study folders and multirun
 dirs alike.
 
@@ -20,7 +22,6 @@ is a duplicate and is skipped (the first root given wins).
 
 from __future__ import annotations
 
-import argparse
 import gzip
 import hashlib
 import json
@@ -35,7 +36,9 @@ from typing import Any
 
 import yaml
 
+from tamp_ll.analysis.cli import BadInput, OneLineParser, check_dirs, check_out_dir, refuse
 from tamp_ll.analysis.methods import DEFAULT_FEATURES, features_label, features_suffix
+from tamp_ll.core.io import json_lines
 
 EXPERIMENTS = ("lifelong", "offline")
 # What a job's folder keeps: its identity and status, and what the aggregators read.
@@ -115,12 +118,19 @@ def config_differences(a: dict[str, Any], b: dict[str, Any]) -> list[str]:
 
 
 def read_jsonl(path: Path) -> list[dict[str, Any]]:
-    """The records of a JSONL file, or of its collected `<name>.gz` copy."""
-    if not path.exists() and path.with_name(path.name + ".gz").exists():
-        text = gzip.decompress(path.with_name(path.name + ".gz").read_bytes()).decode()
-    else:
-        text = path.read_text()
-    return [json.loads(line) for line in text.splitlines() if line.strip()]
+    """The records of a JSONL file, or of its collected `<name>.gz` copy (BadInput naming the
+    file where it is missing, unreadable, or has a line that is not a JSON object)."""
+    packed = path.with_name(path.name + ".gz")
+    source = packed if not path.exists() and packed.exists() else path
+    try:
+        data = source.read_bytes()
+        text = (gzip.decompress(data) if source is packed else data).decode()
+    except (OSError, EOFError, UnicodeDecodeError) as exc:
+        raise BadInput(f"cannot read {source}: {getattr(exc, 'strerror', None) or exc}") from exc
+    try:
+        return [record for _, record in json_lines(text, source)]
+    except ValueError as exc:
+        raise BadInput(str(exc)) from exc
 
 
 @dataclass(frozen=True)
@@ -239,17 +249,23 @@ def discover(roots: Path | Sequence[Path], experiments: Sequence[str] = EXPERIME
             if folder.resolve() in seen_dirs:
                 continue
             seen_dirs.add(folder.resolve())
+            # A damaged run.json is refused whichever experiment its job ran: the damage
+            # hides which one it was and whether it finished.
             run = _read_json(folder / "run.json")
             if run is not None and run.get("status") != "finished":
                 unfinished.append((folder, str(run.get("status"))))
                 continue
+            config = None if run is None else run.get("config")
+            if run is not None and not isinstance(config, dict):
+                raise BadInput(f"{folder / 'run.json'} has no config: not a tamp_ll run record")
             summary = _read_json(folder / "summary.json")
             if summary is None or summary.get("experiment") not in experiments:
                 continue
             if summary.get("interrupted"):
                 unfinished.append((folder, "interrupted"))
                 continue
-            job = Job(folder, summary, None if run is None else run.get("config"))
+            _check_summary(folder / "summary.json", summary)
+            job = Job(folder, summary, config)
             used = False
             for result in job.results():
                 _check_same_config(reference, result)
@@ -280,10 +296,41 @@ def _check_same_config(reference: dict[str, Result], result: Result) -> None:
 
 
 def _read_json(path: Path) -> dict[str, Any] | None:
-    try:
-        return json.loads(path.read_text())
-    except (OSError, ValueError):
+    """A JSON object file, or None where there is none (BadInput where it is unreadable).
+
+    A finished job's run.json and summary.json are written whole (atomically), so one that
+    does not parse is damaged: counting its job (or silently leaving it out) would change a
+    table without a word.
+    """
+    if not path.exists():
         return None
+    try:
+        record = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        reason = getattr(exc, "strerror", None) or "not valid JSON"
+        raise BadInput(f"cannot read {path}: {reason}; fix or remove its job folder") from exc
+    if not isinstance(record, dict):
+        raise BadInput(f"cannot read {path}: not a JSON object; fix or remove its job folder")
+    return record
+
+
+# The summary keys `Job` and the aggregators read, per experiment.
+SUMMARY_KEYS = {
+    "lifelong": ("method", "seed", "domain_order"),
+    "offline": ("num_train_problems", "seed", "samplers"),
+}
+
+
+def _check_summary(path: Path, summary: dict[str, Any]) -> None:
+    """A job's summary holds what its results are read from (BadInput naming the file)."""
+    missing = [k for k in SUMMARY_KEYS.get(str(summary["experiment"]), ()) if k not in summary]
+    if missing:
+        raise BadInput(f"{path} has no {', '.join(missing)}: not a finished job's summary")
+    seed, k = summary["seed"], summary.get("num_train_problems", 0)
+    if any(isinstance(v, bool) or not isinstance(v, int) for v in (seed, k)):
+        raise BadInput(f"{path}: seed and num_train_problems must be integers")
+    if "samplers" in summary and not isinstance(summary["samplers"], dict):
+        raise BadInput(f"{path}: samplers must be an object of sampler results")
 
 
 # ----- collect ----------------------------------------------------------------------------
@@ -332,7 +379,7 @@ def collect(sources: Sequence[Path], dest: Path) -> tuple[list[Path], int, Disco
     if not new and not already:
         where = ", ".join(map(str, sources))
         raise ValueError(f"no finished lifelong or offline job under {where}")
-    dest.mkdir(parents=True, exist_ok=True)
+    dest.mkdir(exist_ok=True)  # its parent must exist: a mistyped path leaves no folders
     return [copy_job(job, dest) for job in new], len(already), found
 
 
@@ -424,7 +471,7 @@ def status_report(study: Path, found: Discovery, plan: Plan | None) -> str:
 # ----- command line -----------------------------------------------------------------------
 def main(argv: Sequence[str] | None = None) -> None:
     """`collect` or `status` (see the module docstring)."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = OneLineParser(description=__doc__.splitlines()[0])
     commands = parser.add_subparsers(dest="command", required=True)
     collect_cmd = commands.add_parser("collect", help="copy finished jobs into a study folder")
     collect_cmd.add_argument("paths", type=Path, nargs="+", metavar="SOURCE... STUDY_DIR")
@@ -436,22 +483,20 @@ def main(argv: Sequence[str] | None = None) -> None:
     args = parser.parse_args(argv)
     try:
         if args.command == "collect":
-            _collect_command(parser, args.paths)
+            _collect_command(args.paths)
         else:
             _status_command(args.study, args.more, args.expect)
     except ValueError as exc:  # MixedConfigsError and bad input: one line, nothing written
-        parser.exit(2, f"error: {exc}\n")
+        refuse(str(exc))
 
 
-def _collect_command(parser: argparse.ArgumentParser, paths: list[Path]) -> None:
+def _collect_command(paths: list[Path]) -> None:
     if len(paths) < 2:
-        parser.exit(2, "error: collect needs at least one source and the study dir\n")
+        raise BadInput("collect needs at least one source and the study dir")
     *sources, dest = paths
-    for source in sources:
-        if not source.is_dir():
-            raise ValueError(f"no such directory: {source}")
-    if dest.exists() and not dest.is_dir():
-        raise ValueError(f"{dest} exists and is not a directory")
+    check_dirs(sources)
+    # The study dir is checked like an --out: made if new, but never its missing parents.
+    check_out_dir(dest, flag="study dir")
     added, already, found = collect(sources, dest)
     for folder in added:
         size = folder_bytes(folder)
@@ -469,9 +514,7 @@ def _collect_command(parser: argparse.ArgumentParser, paths: list[Path]) -> None
 def _status_command(study: Path, more: list[Path], expect: Path | None) -> None:
     if not study.is_dir():
         raise ValueError(f"no such directory: {study} (collect into it, or write its {PLAN_FILE})")
-    for path in more:
-        if not path.is_dir():
-            raise ValueError(f"no such directory: {path}")
+    check_dirs(more)
     if expect is None and (study / PLAN_FILE).exists():
         expect = study / PLAN_FILE
     plan = read_plan(expect) if expect is not None else None

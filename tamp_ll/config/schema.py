@@ -57,7 +57,7 @@ class OfflineConfig:
     include_failures: bool = True  # keep failed samples (the NSRT classifier's negatives)
     max_other_records: int | None = None  # per problem, kept non-plan samples (null: all)
     bank_checkpoint: str | None = None  # evaluate an existing bank.pt instead of fitting
-    workers: int = 1  # processes fitting the models and planning the evaluation (loky)
+    workers: int = 1  # processes collecting, fitting the models and planning the evaluation
     cache_demonstrations: bool = True  # reuse collected data from outputs/cache
 
 

@@ -246,11 +246,13 @@ class Sampler(ABC):
     ) -> tuple[np.ndarray, str, int]:
         """(params, source, samples spent): what the planner calls.
 
-        A sampler that rejects proposals internally (the hand-crafted household samplers)
-        reports every internal try as spent; the total budget B counts them all, while the
-        per-step limit M counts calls. `max_cost` is what is left of B (None: unbounded);
-        such a sampler stops its tries there, and the planner ends the search as a failure
-        when a call reports more.
+        The cost is the number of params the call tested against the world (a collision or
+        feasibility check, a simulated step), the returned ones included; params only
+        scored by a network (aux-head scoring, NSRT's classifier) cost nothing (the rule:
+        `tamp_ll.samplers.base`, docs/architecture.md "What counts as a sample"). B counts
+        costs, while the per-step limit M counts calls. `max_cost` is what is left of B
+        (None: unbounded); a sampler that tests tries internally stops there, and the planner
+        ends the search as a failure when a call reports more.
         """
         params, source = self.sample(state, ground_op, rng)
         return params, source, 1
@@ -259,7 +261,7 @@ class Sampler(ABC):
         """Forget per-problem caches (called before each problem)."""
 
     def observe(self, outcome: SampleOutcome) -> None:  # noqa: B027 - optional hook
-        """The outcome of the problem's next counted call (never of an uncounted one)."""
+        """The outcome of the problem's next simulated call (never of one that would cross B)."""
 
     def observe_next(self, position: int, next_passed: bool) -> None:  # noqa: B027
         """Call `position` (in `observe` order), which passed: its next step then passed from

@@ -58,3 +58,22 @@ def outputs_line(folder: str | Path, names: Iterable[str]) -> str:
         elif (folder / name).exists():
             shown.append(name)
     return f"outputs in {folder}: {', '.join(shown) or 'none'}"
+
+
+def json_lines(text: str, source: str | Path) -> list[tuple[int, dict[str, Any]]]:
+    """(line number, object) of every non-empty line of a JSON-lines text; a ValueError
+    naming `source` and the line where one is not a JSON object (a killed run's torn line)."""
+    out = []
+    for number, line in enumerate(text.splitlines(), start=1):
+        if not line.strip():
+            continue
+        try:
+            record = json.loads(line)
+        except json.JSONDecodeError as exc:
+            raise ValueError(
+                f"{source} line {number} is not valid JSON ({exc.msg} at column {exc.colno})"
+            ) from exc
+        if not isinstance(record, dict):
+            raise ValueError(f"{source} line {number} is not a JSON object")
+        out.append((number, record))
+    return out

@@ -19,12 +19,17 @@ def problem_rngs(
     )
 
 
-def seed_everything(seed: int, torch_threads: int | None = None) -> None:
-    """Seed Python, NumPy and torch from one integer (and cap torch's intra-op threads)."""
-    import torch
+def seed_everything(seed: int, torch_threads: int | None = None, torch_too: bool = True) -> None:
+    """Seed Python, NumPy and torch from one integer (and cap torch's intra-op threads).
 
+    `torch_too=False` for a run that uses no network: importing torch costs seconds.
+    """
     random.seed(seed)
     np.random.seed(seed % 2**32)
+    if not torch_too:
+        return
+    import torch
+
     torch.manual_seed(seed)
     if torch_threads:
         # The reverse process is a chain of tiny matrix products: extra threads only add

@@ -284,7 +284,7 @@ def training_speed(cfg: DictConfig) -> dict[str, Any]:
     where a step's time goes."""
     from dataclasses import replace
 
-    from tamp_ll.learning.strategies import RetrainDataModule
+    from tamp_ll.learning.datamodules import RetrainDataModule
 
     bench = settings(cfg)
     batch = int(bench["train_batch_size"])
@@ -299,20 +299,27 @@ def training_speed(cfg: DictConfig) -> dict[str, Any]:
     tensors = model.training_tensors(x, phi, z)
     epochs = max(2, -(-int(bench["train_steps"]) // TRAIN_BATCHES_PER_EPOCH))
 
-    def fit(num_epochs: int, loop: str) -> tuple[float, int]:
+    def fit(num_epochs: int, loop: str, precision: str) -> tuple[float, int]:
         t0 = time.perf_counter()
         data = RetrainDataModule(tensors, None, batch, 0)
-        steps = model.fit(data, num_epochs, 0, replace(trainer, loop=loop))
+        steps = model.fit(data, num_epochs, 0, replace(trainer, loop=loop, precision=precision))
         return time.perf_counter() - t0, steps
 
-    loops = ("lightning", "plain") if trainer.accelerator == "cpu" else ("lightning",)
+    # (label, loop, precision): the loops at the run's precision, and the plain loop at
+    # bf16-mixed beside them (trainer.precision).
+    loops = [("lightning", "lightning", trainer.precision)]
+    if trainer.accelerator == "cpu":
+        loops += [
+            ("plain", "plain", trainer.precision),
+            ("plain, bf16-mixed", "plain", "bf16-mixed"),
+        ]
     timed: dict[str, dict[str, float]] = {}
-    for loop in loops:
-        fit(1, loop)  # warm-up (imports, first-call allocations)
-        short_s, short_steps = fit(1, loop)
-        long_s, long_steps = fit(epochs, loop)
+    for name, loop, precision in loops:
+        fit(1, loop, precision)  # warm-up (imports, first-call allocations)
+        short_s, short_steps = fit(1, loop, precision)
+        long_s, long_steps = fit(epochs, loop, precision)
         per_step = (long_s - short_s) / max(long_steps - short_steps, 1)
-        timed[loop] = {
+        timed[name] = {
             "steps": long_steps,
             "fit_s": long_s,
             "steps_per_second": long_steps / long_s,

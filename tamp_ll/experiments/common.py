@@ -22,6 +22,7 @@ from tamp_ll.config.loading import (  # noqa: F401 - re-exported for experiments
     load_option,
     typed_node,
 )
+from tamp_ll.core import interrupts
 from tamp_ll.core.interfaces import Domain, Sampler
 from tamp_ll.core.seeding import MAX_SEED, problem_rngs
 from tamp_ll.core.settings import settings_from
@@ -306,22 +307,25 @@ def plan_problems(
     can_render = render_dir is not None and domain.can_render
     bar = tqdm(indices, desc=desc, disable=not progress)
     for index in bar:
-        task_rng, plan_rng = problem_rngs(seed, index, stream)
-        task = domain.sample_task(task_rng)
-        result = planner.solve(task, sampler, plan_rng)
-        record = problem_record(index, task.domain or domain.name, result)
-        records.append(record)
-        if writer is not None:
-            writer.write(record)
-        if logger is not None:
-            logger.log(record, step=len(records) - 1)
-        if on_result is not None:
-            on_result(index, task, result)
-        if can_render and result.solved and len(images) < render_plans:
-            assert render_dir is not None
-            image = render_dir / f"plan_{index:04d}.png"
-            domain.render(task.init, image, result.plan_steps)
-            images.append(image.name)
+        # A Ctrl-C waits for the end of the problem's bookkeeping (or the planner's next
+        # sampler call): `records` and the files never disagree on what finished.
+        with interrupts.deferred():
+            task_rng, plan_rng = problem_rngs(seed, index, stream)
+            task = domain.sample_task(task_rng)
+            result = planner.solve(task, sampler, plan_rng)
+            record = problem_record(index, task.domain or domain.name, result)
+            records.append(record)
+            if writer is not None:
+                writer.write(record)
+            if logger is not None:
+                logger.log(record, step=len(records) - 1)
+            if on_result is not None:
+                on_result(index, task, result)
+            if can_render and result.solved and len(images) < render_plans:
+                assert render_dir is not None
+                image = render_dir / f"plan_{index:04d}.png"
+                domain.render(task.init, image, result.plan_steps)
+                images.append(image.name)
         solved = sum(r["solved"] for r in records)
         bar.set_postfix(solved=f"{solved}/{len(records)}", samples=record["num_samples"])
     return records, images

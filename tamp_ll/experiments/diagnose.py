@@ -66,7 +66,8 @@ LEARNED = ("specialized", "generic")
 
 
 def validate(cfg: DictConfig) -> None:
-    """A mixture sampler, a bank checkpoint that fits the domain, positive sizes."""
+    """A mixture sampler, a bank checkpoint that fits the domain, positive sizes, and
+    next-step controllers the domain has."""
     diag = cfg.diagnose
     positive_int(cfg, "diagnose.num_problems")
     positive_int(cfg, "diagnose.candidates")
@@ -76,8 +77,26 @@ def validate(cfg: DictConfig) -> None:
         raise ConfigError("experiment=diagnose needs diagnose.bank_checkpoint=<bank.pt>")
     domain = build_domain(cfg)
     check_task_generation(domain)
+    check_next_step_controllers(cfg, domain)
     sampler = _mixture(cfg, domain)
     del sampler
+
+
+def check_next_step_controllers(cfg: DictConfig, domain: Domain) -> None:
+    """Every `diagnose.next_step_controllers` name is a controller of the domain.
+
+    A misspelt name would follow no proposal: the next-step columns would stay empty and the
+    run would end with exit 0 as if the probe had found nothing.
+    """
+    if not int(cfg.diagnose.next_step_probe_draws):
+        return  # the probe is off: the names are not read
+    known = [controller.name for controller in domain.controllers]
+    unknown = [str(n) for n in cfg.diagnose.next_step_controllers if str(n) not in known]
+    if unknown:
+        raise ConfigError(
+            f"diagnose.next_step_controllers: unknown controller '{unknown[0]}' in domain "
+            f"{domain.name} (its controllers: {', '.join(known)})"
+        )
 
 
 def _mixture(cfg: DictConfig, domain: Domain) -> MixtureSampler:

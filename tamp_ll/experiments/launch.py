@@ -27,8 +27,8 @@ from omegaconf import DictConfig, OmegaConf
 
 from tamp_ll.config.loading import CONFIG_MODULE, CONFIG_NAME, ConfigError, hydra_error_line
 from tamp_ll.config.run_id import reset_process_run_id
+from tamp_ll.core import interrupts
 from tamp_ll.experiments.common import RunContext, RunInterrupted
-from tamp_ll.experiments.interrupts import install_signal_handlers
 from tamp_ll.experiments.rundir import (
     RunClaim,
     RunDirError,
@@ -226,12 +226,16 @@ def experiment_module(cfg: DictConfig) -> ModuleType:
         raise ConfigError(f"unknown runner '{cfg.runner}': {exc}") from exc
 
 
-def validate_job(cfg: DictConfig) -> ModuleType:
-    """Every check an experiment makes before it writes anything."""
+def validate_job(cfg: DictConfig, overrides: Sequence[str] = ()) -> ModuleType:
+    """Every check an experiment makes before it writes anything (of its config, and of
+    the overrides it would ignore: `check_overrides`, where the experiment has one)."""
     from tamp_ll.experiments.common import validate_common
 
     validate_common(cfg)
     module = experiment_module(cfg)
+    check_overrides = getattr(module, "check_overrides", None)
+    if check_overrides is not None:
+        check_overrides(list(overrides))
     module.validate(cfg)
     if bool(cfg.resume) and not getattr(module, "RESUMABLE", False):
         name = module.__name__.rsplit(".", 1)[-1]
@@ -275,8 +279,9 @@ def preflight(line: CommandLine) -> Preflight:
     """Compose and validate every job, then claim the run or sweep directory."""
     if not line.multirun:
         job = compose_job(line, line.overrides)
-        module = validate_job(job.cfg)
+        module = validate_job(job.cfg, line.overrides)
         created = missing_dirs(job.run_dir)
+        check = getattr(module, "check_resume", None)
         try:
             held = claim(
                 job.run_dir,
@@ -286,6 +291,7 @@ def preflight(line: CommandLine) -> Preflight:
                 list(line.overrides),
                 resume=bool(job.cfg.resume),
                 resumable=getattr(module, "RESUMABLE", False),
+                before_resume=None if check is None else lambda: check(job.cfg, job.run_dir),
             )
         except RunDirError as exc:
             remove_empty(created)
@@ -296,7 +302,7 @@ def preflight(line: CommandLine) -> Preflight:
     for overrides in sweep_jobs(line):
         job = compose_job(line, overrides)
         check_launcher(job.launcher)
-        validate_job(job.cfg)
+        validate_job(job.cfg, overrides)
         if bool(job.cfg.resume):
             raise ConfigError("resume=true works for single runs, not for a multirun sweep")
         sweep_dir = sweep_dir or job.sweep_dir
@@ -356,17 +362,21 @@ def run_job(cfg: DictConfig) -> Any:
     options = hydra_cfg.runtime.choices.items()
     choices = {str(k): str(v) for k, v in options if not str(k).startswith("hydra")}
     ctx = RunContext(run_dir, held.run_id, int(cfg.seed), bool(cfg.resume), choices)
-    install_signal_handlers()
+    interrupts.install_signal_handlers()  # a multirun job's own process (joblib) too
     interrupted: str | None = None
     try:
+        interrupts.check()  # a signal during Hydra's start-up
         summary = module.run(cfg, ctx)
+        # A signal the run's last safe point did not see (writing its outputs) still lands:
+        # every file is complete, and a resume rewrites the outputs.
+        interrupts.check()
     except RunInterrupted as exc:
         held.set_status("interrupted", message=str(exc))
         if multirun:
             raise KeyboardInterrupt(str(exc)) from exc
         interrupted = str(exc)
     except KeyboardInterrupt:
-        interrupted = f"interrupted; partial results in {run_dir}"
+        interrupted = f"interrupted; results so far in {run_dir}"
         held.set_status("interrupted", message=interrupted)
         if multirun:
             raise
@@ -431,7 +441,7 @@ def sweep_report(sweep_dir: Path) -> tuple[int, list[str]]:
     return len(jobs), bad
 
 
-_PLAIN_VALUE = re.compile(r"[\w/.\-+:~]*")
+_PLAIN_VALUE = re.compile(r"[\w/.\-+:~]*", re.ASCII)  # Hydra's grammar: ASCII unquoted
 
 
 def quote_override_value(value: str) -> str:
@@ -441,9 +451,19 @@ def quote_override_value(value: str) -> str:
     return "'" + value.replace("'", "\\'") + "'"  # backslashes stay: only quotes are escaped
 
 
+def _release_unstarted() -> None:
+    """A claimed run that never started: record it as interrupted (nothing else written)."""
+    held = _PREFLIGHT.claim if _PREFLIGHT is not None else None
+    if held is not None and held.lock_fd >= 0:
+        held.set_status("interrupted", message="interrupted before the run started")
+        held.release()
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     """`python -m tamp_ll.run`: preflight, then Hydra."""
     global _PREFLIGHT
+    # Before anything is written: a signal from here on ends with a message and exit 130.
+    interrupts.install_signal_handlers()
     argv = list(sys.argv[1:] if argv is None else argv)
     os.environ.setdefault("WANDB_MODE", "offline")
     from tamp_ll.config.help import register_help_resolvers
@@ -455,15 +475,20 @@ def main(argv: Sequence[str] | None = None) -> None:
     if not line.info_only:
         try:
             _PREFLIGHT = preflight(line)
+            interrupts.check()  # one dropped in a native callback during validation
         except ConfigError as exc:
             print(f"error: {exc}", file=sys.stderr)
             sys.exit(EXIT_BAD_INPUT)
         except KeyboardInterrupt:
-            print("interrupted before the run started", file=sys.stderr)
-            sys.exit(EXIT_INTERRUPTED)
+            _release_unstarted()
+            exit_interrupted("interrupted before the run started")
         flags = [a for a in argv if a not in line.overrides]
         sys.argv = [sys.argv[0], *flags, *_PREFLIGHT.argv]
-    hydra_entry()
+    try:
+        hydra_entry()
+    except KeyboardInterrupt:  # in Hydra's own start-up, before the job's task function
+        _release_unstarted()
+        exit_interrupted("interrupted before the run started")
     if _PREFLIGHT is not None and _PREFLIGHT.sweep_dir is not None:
         total, bad = sweep_report(_PREFLIGHT.sweep_dir)
         if bad:

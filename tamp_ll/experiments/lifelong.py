@@ -134,6 +134,38 @@ def make_stream(lifelong: Any, seed: int) -> Stream:
     return Stream(names, order, int(lifelong.problems_per_domain), int(lifelong.update_every))
 
 
+# Overrides of the `domain` group would not reach the stream, which plans lifelong.domains
+# with their own configs: refused rather than recorded in run.json as if they had run.
+IGNORED_GROUPS = ("domain",)
+
+
+def override_key(override: str) -> str:
+    """The key an override sets (`+features.neighbors=2` -> `features.neighbors`)."""
+    return override.split("=", 1)[0].lstrip("+~").split("@", 1)[0]
+
+
+def check_overrides(overrides: list[str]) -> None:
+    """Refuse overrides the stream would silently ignore."""
+    for override in overrides:
+        key = override_key(override)
+        if key.split(".", 1)[0].split("/", 1)[0] in IGNORED_GROUPS:
+            raise ConfigError(
+                f"'{override}': experiment=lifelong plans the domains of lifelong.domains "
+                "with their own configs, so domain settings would not apply; choose the "
+                "stream with lifelong.domains=[...]"
+            )
+
+
+def stream_domain_node(cfg: DictConfig, name: str) -> dict[str, Any]:
+    """The resolved config of one stream domain, computing the run's features (with every
+    `+features.*` setting, which composing the domain by name would drop)."""
+    node = container(load_option("domain", name))
+    features = cfg.get("features")
+    if features is not None and "features" in node:
+        node["features"] = container(features)
+    return node
+
+
 def validate(cfg: DictConfig) -> None:
     """Stream sizes, domains, sampler and strategy, before anything runs."""
     life = cfg.lifelong
@@ -161,7 +193,7 @@ def validate(cfg: DictConfig) -> None:
     build_trainer_settings(cfg)
     namespaces = set()
     for name in names:
-        domain = build_domain(load_option("domain", name))
+        domain = build_domain(stream_domain_node(cfg, name))
         check_task_generation(domain, f"domain {name}")
         namespaces.add(domain.sampler_namespace)
         sampler = build_sampler(cfg.sampler, domain)
@@ -170,8 +202,9 @@ def validate(cfg: DictConfig) -> None:
                 "experiment=lifelong learns its own samplers: leave sampler.checkpoint null"
             )
     if len(namespaces) > 1:
+        families = ", ".join(sorted(n or "planar" for n in namespaces))
         raise ConfigError(
-            f"lifelong.domains mixes domain families ({', '.join(sorted(namespaces))}); "
+            f"lifelong.domains mixes domain families ({families}); "
             "their controllers cannot share models"
         )
 
@@ -219,7 +252,7 @@ class Workspace:
         path = self.folder / STATE_FILE
         if not path.exists():
             return StreamState()
-        return StreamState(**json.loads(path.read_text()))
+        return read_state(path)
 
     def save_state(self, state: StreamState) -> None:
         """Atomically."""
@@ -264,6 +297,108 @@ class Workspace:
         self.drop_old_banks(state.bank_file)
 
 
+def read_state(path: Path) -> StreamState:
+    """A saved state.json; a garbage or foreign one is a ConfigError naming the file."""
+    try:
+        fields = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise ConfigError(f"resume=true: {path} is not readable JSON (a corrupt state)") from exc
+    names = set(StreamState.__dataclass_fields__)
+    if not isinstance(fields, dict) or set(fields) != names:
+        raise ConfigError(f"resume=true: {path} is not a lifelong stream state")
+    state = StreamState(**fields)
+    counters = [getattr(state, n) for n in ("problems_done", "updates_done", "forgetting_done")]
+    counters += [state.cumulative_samples, state.cumulative_solved]
+    if not all(isinstance(c, int) and not isinstance(c, bool) and c >= 0 for c in counters):
+        raise ConfigError(f"resume=true: {path} holds counters that are not counts")
+    if not isinstance(state.extra, dict) or not isinstance(state.bank_file, str | None):
+        raise ConfigError(f"resume=true: {path} is not a lifelong stream state")
+    return state
+
+
+def complete_records(path: Path) -> list[dict[str, Any]]:
+    """The complete JSON lines of a log, up to the first torn or unreadable one."""
+    if not path.exists():
+        return []
+    out = []
+    for line in path.read_text().splitlines(keepends=True):
+        try:
+            record = json.loads(line) if line.endswith("\n") else None
+        except ValueError:
+            record = None
+        if not isinstance(record, dict):
+            break
+        out.append(record)
+    return out
+
+
+def check_resume(cfg: DictConfig, run_dir: Path) -> None:
+    """Everything a resume continues from is there and agrees; else one line naming it.
+
+    The logs must hold at least what state.json says was committed (a shorter log would
+    give wrong totals), every committed problem's store file and the committed bank must
+    load, and domains.json must be the stream's. Reads only: nothing is written.
+    """
+    folder = run_dir / "workspace"
+    state_path = folder / STATE_FILE
+    metrics = run_dir / "metrics.jsonl"
+    store = run_dir / "store"
+    if not state_path.exists():
+        planned = len(complete_records(metrics)) + len(list(store.glob("problem-*.npz")))
+        if planned or (run_dir / "cycles.jsonl").exists():
+            what = state_path if folder.is_dir() else folder
+            raise ConfigError(
+                f"resume=true: {what} is missing, so where the run stopped is unknown "
+                f"({metrics.name} and {store.name}/ hold planned problems); start a new run"
+            )
+        return  # killed before its first problem was committed: it starts from 0
+    state = read_state(state_path)
+    logs = (
+        (metrics, state.problems_done, "problems"),
+        (run_dir / "cycles.jsonl", state.updates_done, "updates"),
+        (run_dir / "forgetting.jsonl", state.forgetting_done, "forgetting evaluations"),
+        (run_dir / PLANS_FILE, state.cumulative_solved, "solved problems"),
+    )
+    for path, committed, what in logs:
+        have = len(complete_records(path)[:committed])
+        if have < committed:
+            raise ConfigError(
+                f"resume=true: {path} holds {have} complete records but {state_path.name} "
+                f"committed {committed} {what}; the run cannot be continued correctly"
+            )
+    if state.problems_done:
+        last = complete_records(metrics)[state.problems_done - 1]
+        if last.get("cumulative_samples") != state.cumulative_samples:
+            raise ConfigError(
+                f"resume=true: {metrics} disagrees with {state_path.name} on the samples "
+                f"spent after problem {state.problems_done - 1}"
+            )
+    if state.problems_done and not store.is_dir():
+        raise ConfigError(f"resume=true: the problem store {store} is missing")
+    if state.problems_done:
+        try:
+            ProblemStore(store).load(0, state.problems_done)
+        except ValueError as exc:  # DatasetError: a missing or corrupt problem file
+            raise ConfigError(f"resume=true: {exc}") from exc
+    if state.bank_file is not None:
+        try:
+            ModelBank.load(folder / state.bank_file)
+        except ValueError as exc:  # CheckpointError: missing or corrupt
+            raise ConfigError(f"resume=true: {exc}") from exc
+    domains = run_dir / DOMAINS_FILE
+    try:
+        recorded = json.loads(domains.read_text()) if domains.exists() else None
+    except (OSError, ValueError) as exc:
+        raise ConfigError(f"resume=true: {domains} is not readable JSON") from exc
+    names = [str(n) for n in cfg.lifelong.domains]
+    current = json.loads(json.dumps({n: stream_domain_node(cfg, n) for n in names}))
+    if recorded is not None and recorded != current:
+        raise ConfigError(
+            f"resume=true: the domain configs differ from those in {domains}: a resumed run "
+            "plans in the worlds it started with (start a new run instead)"
+        )
+
+
 def _truncate_jsonl(path: Path, keep: int) -> None:
     """Keep the first `keep` complete lines of a JSON-lines file (a torn last line goes)."""
     if not path.exists():
@@ -306,7 +441,7 @@ class Lifelong:
 def prepare(cfg: DictConfig, ctx: RunContext) -> Lifelong:
     """Build the stream, the domains' configs, the sampler's needs and the workspace."""
     stream = make_stream(cfg.lifelong, ctx.seed)
-    nodes = {name: container(load_option("domain", name)) for name in stream.names}
+    nodes = {name: stream_domain_node(cfg, name) for name in stream.names}
     controllers: dict[str, Any] = {}
     specs: list[Any] = []
     competence = None

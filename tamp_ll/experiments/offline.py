@@ -17,6 +17,7 @@ import hashlib
 import json
 import logging
 import time
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -45,11 +46,16 @@ from tamp_ll.experiments.common import (
     positive_int,
     summarize,
 )
-from tamp_ll.experiments.parallel import PlanRecipe, plan_indices, plan_one
+from tamp_ll.experiments.parallel import PlanRecipe, plan_indices
 from tamp_ll.experiments.parallel import build as build_recipe
 from tamp_ll.learning.aux_norm import config_key, load_or_estimate
 from tamp_ll.learning.dataset import TransitionDataset
-from tamp_ll.learning.demonstrations import DemonstrationCache
+from tamp_ll.learning.demonstrations import (
+    DemonstrationCache,
+    DemonstrationStats,
+    PlanProblems,
+    planned,
+)
 from tamp_ll.learning.updates import update_bank
 from tamp_ll.models.bank import CheckpointError, ModelBank, ModelSpec
 from tamp_ll.models.sampling import apply_sampling_settings
@@ -114,7 +120,13 @@ def validate(cfg: DictConfig) -> None:
     for entry in eval_entries(cfg):
         build_sampler(sampler_node(entry), domain)
     if off.bank_checkpoint:
-        load_banks(Path(str(off.bank_checkpoint)), members_of(cfg, domain), container(cfg.model))
+        members = members_of(cfg, domain)
+        banks = load_banks(Path(str(off.bank_checkpoint)), members, container(cfg.model))
+        for name, node in members:  # feature group, controllers, boxes: before any write
+            try:
+                banks[name].check_compatible(build_domain(node))
+            except CheckpointError as exc:
+                raise ConfigError(f"bad offline.bank_checkpoint: {exc}") from exc
 
 
 # ----- banks --------------------------------------------------------------------------------
@@ -164,8 +176,13 @@ def _specs(samplers: dict[str, Any], scope: str) -> list[ModelSpec]:
 def collect(
     cfg: DictConfig, name: str, node: dict[str, Any], seed: int
 ) -> tuple[TransitionDataset, dict[str, int]]:
-    """The uniform sampler's records on one domain's training stream, until K are solved."""
+    """The uniform sampler's records on one domain's training stream, until K are solved.
+
+    Planned in batches over `offline.workers` processes; the data (and the cache's chunks
+    and manifest) are the same for any worker count (learning/demonstrations.py).
+    """
     off = cfg.offline
+    workers = int(off.workers)
     recipe = PlanRecipe(
         domain=node,
         sampler=UNIFORM_SAMPLER,
@@ -177,9 +194,9 @@ def collect(
     ).with_token()
     built = build_recipe(recipe)
 
-    def plan(index: int) -> tuple[bool, list]:
-        outcome, result, _ = plan_one(built, recipe, seed, TRAIN_STREAM, index)
-        return result.solved, outcome.transitions
+    def plan(indices: Sequence[int]) -> list[tuple[bool, list]]:
+        outcomes = plan_indices(recipe, seed, TRAIN_STREAM, indices, workers=workers)
+        return [(bool(o.record["solved"]), o.transitions) for o in outcomes]
 
     meta = {
         "domain": config_key(built.domain, node),
@@ -192,9 +209,10 @@ def collect(
     folder = Path(str(cfg.aux_norm.cache_dir)) / "demonstrations" / f"{meta['domain']}-{digest}"
     num_train, max_attempts = int(off.num_train_problems), int(off.max_train_attempts)
     if off.cache_demonstrations:
-        data, stats = DemonstrationCache(folder, meta).collect(plan, num_train, max_attempts)
+        cache = DemonstrationCache(folder, meta)
+        data, stats = cache.collect(plan, num_train, max_attempts, workers)
     else:
-        data, stats = _collect_uncached(plan, num_train, max_attempts)
+        data, stats = _collect_uncached(plan, num_train, max_attempts, workers)
     if stats.num_solved < num_train:
         raise ConfigError(
             f"the uniform sampler solved {stats.num_solved} of {stats.num_attempted} {name} "
@@ -208,15 +226,15 @@ def collect(
     }
 
 
-def _collect_uncached(plan: Any, num_solved: int, max_attempts: int):
-    from tamp_ll.learning.demonstrations import DemonstrationStats
-
+def _collect_uncached(
+    plan: PlanProblems, num_solved: int, max_attempts: int, workers: int = 1
+) -> tuple[TransitionDataset, DemonstrationStats]:
+    """`DemonstrationCache.collect` without the cache: batches need not end at chunks."""
     data, solved, attempted = TransitionDataset(), 0, 0
-    while solved < num_solved and attempted < max_attempts:
-        ok, records = plan(attempted)
+    for index, ok, records in planned(plan, 0, num_solved, max_attempts, workers):
         data.add(records)
         solved += ok
-        attempted += 1
+        attempted = index + 1
     return data, DemonstrationStats(solved, attempted, 0)
 
 

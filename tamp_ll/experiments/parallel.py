@@ -15,16 +15,23 @@ from __future__ import annotations
 
 import hashlib
 import pickle
+import sys
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
+from tamp_ll.core import interrupts
 from tamp_ll.core.interfaces import Domain, Sampler
 from tamp_ll.core.keys import generic_key
 from tamp_ll.core.seeding import problem_rngs
-from tamp_ll.learning.records import TransitionRecord, records_from_result
+from tamp_ll.learning.records import (
+    TransitionRecord,
+    pack_records,
+    records_from_result,
+    unpack_records,
+)
 from tamp_ll.planning.sesame import PlannerConfig, PlanResult, SeSamEPlanner
 from tamp_ll.samplers.competence import Evidence, EvidenceLedger, outcome_weighting
 
@@ -75,6 +82,13 @@ class ProblemOutcome:
     sources: list[tuple[str, str, np.ndarray, bool, bool]] = field(default_factory=list)
     evidence: Evidence | None = None  # an outcome-learning weighting's evidence of the problem
     plan: dict[str, Any] | None = None  # the solved plan's plans.jsonl entry (record_plans)
+
+    def __getstate__(self) -> dict[str, Any]:
+        """Pickled with the records as columns (a worker's outcome: much cheaper to send)."""
+        return {**self.__dict__, "transitions": pack_records(self.transitions)}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update({**state, "transitions": unpack_records(state["transitions"])})
 
 
 @dataclass
@@ -173,12 +187,19 @@ def plan_one(
 def _plan_batch(
     recipe: PlanRecipe, seed: int, stream: int, indices: Sequence[int]
 ) -> list[ProblemOutcome]:
-    if recipe.torch_threads:
+    _set_torch_threads(recipe)
+    built = build(recipe)
+    _set_torch_threads(recipe)  # building a learned sampler imports torch
+    return [plan_one(built, recipe, seed, stream, i)[0] for i in indices]
+
+
+def _set_torch_threads(recipe: PlanRecipe) -> None:
+    """The recipe's torch thread count, once torch is in use: a worker planning with the
+    uniform or hand-crafted sampler never imports torch (1.5-3 s of its start-up)."""
+    if recipe.torch_threads and "torch" in sys.modules:
         import torch
 
         torch.set_num_threads(int(recipe.torch_threads))
-    built = build(recipe)
-    return [plan_one(built, recipe, seed, stream, i)[0] for i in indices]
 
 
 def _batches(indices: Sequence[int], workers: int) -> list[list[int]]:
@@ -231,14 +252,16 @@ def _plan_indices(
 
     def emit(batch: list[ProblemOutcome]) -> None:
         for outcome in batch:
-            outcomes.append(outcome)
-            if on_outcome is not None:
-                on_outcome(outcome)
+            with interrupts.deferred():  # a Ctrl-C lands after the commit, never inside it
+                outcomes.append(outcome)
+                if on_outcome is not None:
+                    on_outcome(outcome)
 
     if workers <= 1 or len(indices) <= 1:
         built = build(recipe)
         for index in indices:
-            emit([plan_one(built, recipe, seed, stream, index)[0]])
+            with interrupts.deferred():
+                emit([plan_one(built, recipe, seed, stream, index)[0]])
         return outcomes
     from joblib import Parallel, delayed
 

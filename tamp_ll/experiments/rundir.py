@@ -14,6 +14,7 @@ import hashlib
 import json
 import os
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -108,11 +109,14 @@ def claim(
     resume: bool = False,
     resumable: bool = False,
     hydra_files: tuple[str, ...] = (),
+    before_resume: Callable[[], None] | None = None,
 ) -> RunClaim:
     """Take a run directory for a new run, or for resuming the run it holds.
 
     `hydra_files` are names Hydra itself wrote there before the job started (a multirun
     job's `.hydra/` and log), which do not make the directory someone else's.
+    `before_resume` checks what a resume would continue from, with the lock held and before
+    run.json changes (its errors leave the directory as it was).
     """
     path = Path(path)
     prepare_dir(path)
@@ -134,17 +138,25 @@ def claim(
     try:
         record_path = path / RUN_FILE
         digest = config_hash(config)
+        old: Any = None
         if record_path.exists():
             try:
                 old = json.loads(record_path.read_text())
             except (OSError, ValueError) as exc:
                 raise RunDirError(f"run dir {path} has an unreadable {RUN_FILE}") from exc
-            if not resume:
+            if not isinstance(old, dict):
+                raise RunDirError(f"run dir {path} has an unreadable {RUN_FILE}")
+            stale = old.get("status") == "running"  # we hold the lock: its writer is gone
+            if stale and not resume and never_started(path, ignored):
+                old = None  # interrupted before it wrote anything: this run takes it over
+            elif not resume:
+                status = "running, but its process is gone" if stale else old.get("status")
                 raise RunDirError(
                     f"run dir {path} already holds run {old.get('run_id')} "
-                    f"({old.get('status')}); pass resume=true to continue it, or choose "
+                    f"({status}); pass resume=true to continue it, or choose "
                     "another hydra.run.dir"
                 )
+        if old is not None:
             if not resumable:
                 raise RunDirError(f"experiment={experiment} cannot resume a run")
             if old.get("config_hash") != digest:
@@ -153,6 +165,8 @@ def claim(
                     f"resume=true: the config differs from the run in {path} "
                     f"(changed: {', '.join(changed[:5]) or 'unknown'})"
                 )
+            if before_resume is not None:
+                before_resume()  # the experiment's checks of what it resumes, lock held
             claim_ = RunClaim(path, str(old["run_id"]), True, fd, old)
             # The process that writes here now (the killed one's pid is stale).
             claim_.set_status(
@@ -178,6 +192,13 @@ def claim(
     except BaseException:
         os.close(fd)
         raise
+
+
+def never_started(path: Path, ignored: set[str]) -> bool:
+    """Whether a run directory holds nothing but its run.json and Hydra's start-up files."""
+    return all(
+        p.name in ignored or p.name in (RUN_FILE, ".hydra", "run.log") for p in path.iterdir()
+    )
 
 
 def read_status(path: str | Path) -> dict[str, Any] | None:

@@ -69,7 +69,8 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
     planner_config = build_planner_config(cfg)
     domain = build_domain(cfg)
     sampler = make_sampler(cfg, domain)
-    seed_everything(ctx.seed, cfg.torch_threads)
+    # A sampler without models (uniform, hand-crafted) never imports torch.
+    seed_everything(ctx.seed, cfg.torch_threads, torch_too=isinstance(sampler, LearnedSampler))
     planner = SeSamEPlanner(domain, planner_config)
     logger = build_logger(cfg, ctx.run_dir)
     start = time.perf_counter()

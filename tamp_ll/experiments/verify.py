@@ -34,7 +34,7 @@ from omegaconf import DictConfig
 
 from tamp_ll.config.loading import ConfigError, build_domain
 from tamp_ll.core.interfaces import Domain
-from tamp_ll.core.io import outputs_line, write_json_atomic
+from tamp_ll.core.io import json_lines, outputs_line, write_json_atomic
 from tamp_ll.core.seeding import problem_rngs
 from tamp_ll.core.structs import Object, State, Task, Type
 from tamp_ll.experiments.common import RunContext, positive_float
@@ -141,20 +141,110 @@ def verify_plan(domain: Domain, entry: dict[str, Any], drift_seconds: float) -> 
     }
 
 
+def read_json_object(path: Path) -> dict[str, Any]:
+    """A JSON object file of the run (ConfigError naming the file where it is not one)."""
+    try:
+        record = json.loads(path.read_text())
+    except OSError as exc:
+        raise ConfigError(f"cannot read {path}: {exc.strerror}") from exc
+    except ValueError as exc:  # JSONDecodeError, and bytes that are not text
+        raise ConfigError(f"{path} is not valid JSON: {exc}") from exc
+    if not isinstance(record, dict):
+        raise ConfigError(f"{path} is not a JSON object")
+    return record
+
+
+def _is_int(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _numbers(value: Any) -> bool:
+    return isinstance(value, list) and all(_is_number(v) for v in value)
+
+
+def _strings(value: Any) -> bool:
+    return isinstance(value, list) and all(isinstance(v, str) for v in value)
+
+
+def plan_line_problem(entry: Any) -> str | None:
+    """What a plans.jsonl line lacks of `plan_entry`'s shape, or None where it has it all.
+
+    Checked up front so that a hand-edited or foreign line is refused before the run starts,
+    not found by a KeyError in the middle of the replay.
+    """
+    if not isinstance(entry, dict):
+        return "not a JSON object"
+    missing = [key for key in ("index", "domain", "init", "steps") if key not in entry]
+    if missing:
+        return f"no {', '.join(repr(k) for k in missing)}"
+    if not _is_int(entry["index"]) or entry["index"] < 0:
+        return "index must be a non-negative integer"
+    for key in ("seed", "stream"):
+        if key in entry and (not _is_int(entry[key]) or entry[key] < 0):
+            return f"{key} must be a non-negative integer"
+    if not isinstance(entry["domain"], str) or not isinstance(entry.get("domain_config", ""), str):
+        return "domain and domain_config must be strings"
+    init = entry["init"]
+    shaped = isinstance(init, list) and all(
+        isinstance(o, list) and len(o) == 3 and isinstance(o[0], str) and isinstance(o[1], str)
+        and _numbers(o[2])
+        for o in init
+    )  # fmt: skip
+    if not shaped:
+        return "init must be a list of [object name, type name, [numbers]]"
+    steps = entry["steps"]
+    shaped = isinstance(steps, list) and all(
+        isinstance(step, dict) and isinstance(step.get("operator"), str)
+        and _strings(step.get("objects")) and _numbers(step.get("params"))
+        and _strings(step.get("atoms"))
+        for step in steps
+    )  # fmt: skip
+    if not shaped:
+        return "steps must be a list of {operator, objects, params, atoms}"
+    return None
+
+
 def read_plans(run_dir: Path) -> list[dict[str, Any]]:
-    """The stored plans of a run (ConfigError when it stored none)."""
+    """The stored plans of a run (ConfigError when it stored none, or a line is not a plan)."""
     path = run_dir / PLANS_FILE
     if not path.exists():
         raise ConfigError(
             f"verify.run_dir {run_dir} has no {PLANS_FILE} (experiment=solve and "
             "experiment=lifelong write it; runs from before they did store no plans)"
         )
-    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+    try:
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"cannot read {path}: {getattr(exc, 'strerror', None) or exc}") from exc
+    try:
+        lines = json_lines(text, path)
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from exc
+    plans = []
+    for number, entry in lines:
+        problem = plan_line_problem(entry)
+        if problem is not None:
+            raise ConfigError(f"{path} line {number} is not a stored plan ({problem})")
+        plans.append(entry)
+    if not plans:
+        raise ConfigError(f"{path} holds no plan: the run solved no problem, nothing to verify")
+    return plans
 
 
 def domain_key(entry: dict[str, Any]) -> str:
     """Which of the run's domain configs a plan was planned in."""
     return str(entry.get("domain_config", SOLVE_DOMAIN))
+
+
+def domain_source(run_dir: Path, key: str) -> str:
+    """Where a domain config of the run is stored (for error messages)."""
+    if key == SOLVE_DOMAIN:
+        return f"{run_dir / 'run.json'} config.domain"
+    return f"{run_dir / DOMAINS_FILE} entry '{key}'"
 
 
 def domain_nodes(run_dir: Path) -> dict[str, dict[str, Any]]:
@@ -163,7 +253,7 @@ def domain_nodes(run_dir: Path) -> dict[str, dict[str, Any]]:
     path = run_dir / "run.json"
     if not path.exists():
         raise ConfigError(f"verify.run_dir {run_dir} has no run.json: not a run directory")
-    record = json.loads(path.read_text())
+    record = read_json_object(path)
     if record.get("experiment") == "lifelong":
         domains = run_dir / DOMAINS_FILE
         if not domains.exists():
@@ -171,18 +261,55 @@ def domain_nodes(run_dir: Path) -> dict[str, dict[str, Any]]:
                 f"lifelong run {run_dir} has no {DOMAINS_FILE} (runs from before plans were "
                 "stored cannot be verified)"
             )
-        nodes: dict[str, dict[str, Any]] = json.loads(domains.read_text())
+        nodes = read_json_object(domains)
+        for key, node in nodes.items():
+            if not isinstance(node, dict):
+                raise ConfigError(f"{domain_source(run_dir, key)} is not a domain config object")
         return nodes
-    return {SOLVE_DOMAIN: record["config"]["domain"]}
+    config = record.get("config")
+    node = config.get("domain") if isinstance(config, dict) else None
+    if not isinstance(node, dict):
+        raise ConfigError(f"{path} has no config.domain object: not a solve or lifelong run")
+    return {SOLVE_DOMAIN: node}
 
 
-def check_plans_have_domains(plans: list[dict[str, Any]], nodes: dict[str, Any]) -> None:
+def check_plans_have_domains(
+    run_dir: Path, plans: list[dict[str, Any]], nodes: dict[str, Any]
+) -> None:
     """Every plan's domain config is one of the run's (ConfigError otherwise)."""
     for entry in plans:
         if domain_key(entry) not in nodes:
             raise ConfigError(
-                f"plan {entry['index']}: domain config '{domain_key(entry)}' is not in the "
-                f"run's {DOMAINS_FILE}"
+                f"{run_dir / PLANS_FILE}: plan {entry['index']}: domain config "
+                f"'{domain_key(entry)}' is not in the run's {run_dir / DOMAINS_FILE}"
+            )
+
+
+def check_plan_fits(domain: Domain, entry: dict[str, Any], where: str) -> None:
+    """A plan's objects, types, operators and parameter counts are the domain's, so that its
+    replay cannot stop on a KeyError (ConfigError naming the plan otherwise)."""
+    try:
+        state = initial_state(domain, entry)
+    except ConfigError as exc:  # a type the domain does not have
+        raise ConfigError(f"{where}: {exc}") from exc
+    by_name = {obj.name: obj for obj in state.objects}
+    operators = {op.name: op for op in domain.operators}
+    for k, step in enumerate(entry["steps"]):
+        name = f"{where}: plan {entry['index']} step {k}"
+        if step["operator"] not in operators:
+            raise ConfigError(f"{name}: operator '{step['operator']}' is not in the domain")
+        unknown = [n for n in step["objects"] if n not in by_name]
+        if unknown:
+            raise ConfigError(f"{name}: object '{unknown[0]}' is not in the plan's init")
+        operator = operators[step["operator"]]
+        try:
+            operator.ground(tuple(by_name[n] for n in step["objects"]))
+        except ValueError as exc:  # wrong number or types of objects
+            raise ConfigError(f"{name}: {exc}") from exc
+        if len(step["params"]) != len(operator.controller.param_names):
+            raise ConfigError(
+                f"{name}: {len(step['params'])} params, {operator.controller.name} takes "
+                f"{len(operator.controller.param_names)}"
             )
 
 
@@ -198,14 +325,25 @@ def _run_dir(cfg: DictConfig) -> Path:
 
 
 def validate(cfg: DictConfig) -> None:
-    """A run dir with run.json and plans.jsonl whose domains build; a positive drift time."""
+    """A run dir with run.json and plans.jsonl whose domains build and whose every plan fits
+    its domain; a positive drift time."""
     run_dir = _run_dir(cfg)
     positive_float(cfg, "verify.drift_seconds")
     plans = read_plans(run_dir)
     nodes = domain_nodes(run_dir)
-    check_plans_have_domains(plans, nodes)
+    check_plans_have_domains(run_dir, plans, nodes)
+    where = str(run_dir / PLANS_FILE)
     for key in sorted({domain_key(entry) for entry in plans}):
-        _close(build_domain(nodes[key]))
+        try:
+            domain = build_domain(nodes[key])
+        except ConfigError as exc:
+            raise ConfigError(f"{domain_source(run_dir, key)}: {exc}") from exc
+        try:
+            for entry in plans:
+                if domain_key(entry) == key:
+                    check_plan_fits(domain, entry, where)
+        finally:
+            _close(domain)
 
 
 def _close(domain: Domain) -> None:
@@ -284,7 +422,7 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
     run_dir = _run_dir(cfg)
     plans = read_plans(run_dir)
     nodes = domain_nodes(run_dir)
-    check_plans_have_domains(plans, nodes)
+    check_plans_have_domains(run_dir, plans, nodes)
     seconds = float(cfg.verify.drift_seconds)
     results = verify_plans(plans, nodes, seconds)
     domains = per_domain(results)

@@ -29,7 +29,7 @@ from tamp_ll.experiments.common import (
     positive_float,
     positive_int,
 )
-from tamp_ll.learning.strategies import RetrainDataModule
+from tamp_ll.learning.datamodules import RetrainDataModule
 from tamp_ll.models.diffusion import DiffusionModel
 from tamp_ll.models.fitting import seeded_init
 from tamp_ll.models.scaling import box_to_unit

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import zipfile
 import zlib
 from collections.abc import Callable, Iterable
 from pathlib import Path
@@ -244,7 +245,7 @@ class TransitionDataset:
                 dataset.feature_names = {k: tuple(v) for k, v in index["feature_names"].items()}
         except DatasetError:
             raise
-        except (OSError, ValueError, KeyError, EOFError, json.JSONDecodeError) as exc:
+        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
             first = (str(exc).splitlines() or [type(exc).__name__])[0]
             raise DatasetError(f"corrupt dataset file {path}: {first}") from exc
         return dataset

@@ -5,6 +5,11 @@ of the data of any larger K. The cache keeps every planned problem's records in 
 under `outputs/cache/`; a run that needs K reads the prefix up to the K-th solved problem
 and plans (and appends) only what the cache does not hold yet. A file lock serializes runs
 that share a cache entry (a multirun over K with one seed).
+
+Problems are planned in batches (`planned`), over worker processes where the caller's `plan`
+uses them: every problem is seeded by its index alone, and a batch's problems are taken in
+index order up to the stop, the rest discarded, so the records, the chunks and the manifest
+are the same for any batch size or worker count.
 """
 
 from __future__ import annotations
@@ -12,7 +17,7 @@ from __future__ import annotations
 import fcntl
 import json
 import os
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,8 +31,8 @@ MANIFEST = "manifest.json"
 MANIFEST_VERSION = 1
 CHUNK_PROBLEMS = 25  # problems per cache chunk file
 
-# One planned problem: (solved, its transition records).
-PlanProblem = Callable[[int], tuple[bool, list[TransitionRecord]]]
+# Planned problems: the given stream indices, in order -> (solved, its records) of each.
+PlanProblems = Callable[[Sequence[int]], list[tuple[bool, list[TransitionRecord]]]]
 
 
 @dataclass(frozen=True)
@@ -37,6 +42,36 @@ class DemonstrationStats:
     num_solved: int
     num_attempted: int
     from_cache: int  # problems read from the cache rather than planned
+
+
+def planned(
+    plan: PlanProblems,
+    start: int,
+    needed: int,
+    max_attempts: int,
+    workers: int = 1,
+    chunk: int | None = None,
+) -> Iterator[tuple[int, bool, list[TransitionRecord]]]:
+    """(index, solved, records) of problems `start`, `start` + 1, ... in order, until
+    `needed` of them are solved or index `max_attempts` is reached.
+
+    Each batch is as large as the number of solves still needed (a problem solves at most
+    one, so it never plans past the stop), at least `workers`, at most what is left of the
+    current `chunk` (chunks of `chunk` problems counted from `start`). Problems of a batch
+    past the stop are planned but never yielded.
+    """
+    index, solved = start, 0
+    while solved < needed and index < max_attempts:
+        end = min(index + max(needed - solved, workers), max_attempts)
+        if chunk is not None:
+            end = min(end, index + chunk - (index - start) % chunk)
+        batch = list(range(index, end))
+        for i, (ok, records) in zip(batch, plan(batch), strict=True):
+            yield i, ok, records
+            solved += ok
+            if solved >= needed:
+                return
+        index = end
 
 
 @contextmanager
@@ -73,21 +108,25 @@ class DemonstrationCache:
         return manifest
 
     def collect(
-        self, plan: PlanProblem, num_solved: int, max_attempts: int
+        self, plan: PlanProblems, num_solved: int, max_attempts: int, workers: int = 1
     ) -> tuple[TransitionDataset, DemonstrationStats]:
-        """Records of the stream's problems up to the `num_solved`-th solved one."""
+        """Records of the stream's problems up to the `num_solved`-th solved one.
+
+        What is not cached is planned in batches of at least `workers` problems, none
+        crossing a chunk's end (`planned`); chunks and manifest do not depend on `workers`.
+        """
         with _locked(self.folder):
             manifest = self._manifest()
             solved_flags: list[bool] = list(manifest["solved"])
             cached = len(solved_flags)
             pending: list[TransitionRecord] = []
-            first = cached
-            index = cached
-            while sum(solved_flags) < num_solved and index < max_attempts:
-                solved, records = plan(index)
+            first = index = cached
+            needed = num_solved - sum(solved_flags)
+            stream = planned(plan, cached, needed, max_attempts, workers, CHUNK_PROBLEMS)
+            for problem, solved, records in stream:
                 solved_flags.append(solved)
                 pending += records
-                index += 1
+                index = problem + 1
                 if index - first == CHUNK_PROBLEMS or sum(solved_flags) >= num_solved:
                     self._append(manifest, pending, first, index, solved_flags)
                     pending, first = [], index

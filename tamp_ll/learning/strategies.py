@@ -11,65 +11,22 @@ that cycle (*new*) and of the cycles before (*old*):
   rows' stable ids in stream order, so that a row evicted once never returns.
 
 A model that did not exist before is fitted from scratch (on old + new, `epochs`) under every
-strategy. Every DataModule yields pre-batched tensors (no per-sample DataLoader).
+strategy. Every DataModule (learning/datamodules.py, imported only when an update runs, so
+that a run that trains nothing never imports Lightning) yields pre-batched tensors.
 """
 
 from __future__ import annotations
 
 import zlib
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
-import lightning as L
 import numpy as np
-import torch
 
-from tamp_ll.models.fitting import BalancedLoader, PreBatchedLoader, Tensors
+if TYPE_CHECKING:  # torch and Lightning are imported when an update runs (datamodules.py)
+    import lightning as L
 
-
-def concat(first: Tensors | None, second: Tensors) -> Tensors:
-    """Row-wise concatenation of two tensor sets (the first may be None)."""
-    if first is None:
-        return second
-    return tuple(torch.cat([a, b]) for a, b in zip(first, second, strict=True))
-
-
-class PreBatchedDataModule(L.LightningDataModule):
-    """One set of in-memory tensors, shuffled and sliced into minibatches every epoch."""
-
-    def __init__(self, tensors: Tensors, batch_size: int, seed: int) -> None:
-        super().__init__()
-        self.loader = PreBatchedLoader(tensors, batch_size, seed)
-
-    def train_dataloader(self) -> PreBatchedLoader:
-        """The pre-batched loader."""
-        return self.loader
-
-
-class FinetuneDataModule(PreBatchedDataModule):
-    """`finetune`: the new cycle's data only."""
-
-    def __init__(self, new: Tensors, batch_size: int, seed: int) -> None:
-        super().__init__(new, batch_size, seed)
-
-
-class RetrainDataModule(PreBatchedDataModule):
-    """`retrain` (and every fit from scratch): old and new data as one set."""
-
-    def __init__(self, new: Tensors, old: Tensors | None, batch_size: int, seed: int) -> None:
-        super().__init__(concat(old, new), batch_size, seed)
-
-
-class ReplayDataModule(L.LightningDataModule):
-    """`replay`: each step is one minibatch of old and one of new data, weighted 1:1."""
-
-    def __init__(self, new: Tensors, old: Tensors, batch_size: int, seed: int) -> None:
-        super().__init__()
-        self.loader = BalancedLoader(old, new, batch_size, seed)
-
-    def train_dataloader(self) -> BalancedLoader:
-        """The balanced (old, new) loader."""
-        return self.loader
+    from tamp_ll.models.fitting import Tensors
 
 
 def reservoir_slots(num_rows: int, capacity: int, seed: int, name: str) -> np.ndarray:
@@ -142,6 +99,8 @@ class UpdateStrategy:
         new: Tensors, old: Tensors | None, batch_size: int, seed: int
     ) -> L.LightningDataModule:
         """The data of a fit from scratch: everything so far."""
+        from tamp_ll.learning.datamodules import RetrainDataModule
+
         return RetrainDataModule(new, old, batch_size, seed)
 
 
@@ -156,6 +115,8 @@ class FinetuneStrategy(UpdateStrategy):
         self, new: Tensors, old: Tensors | None, batch_size: int, seed: int
     ) -> L.LightningDataModule:
         """New data only."""
+        from tamp_ll.learning.datamodules import FinetuneDataModule
+
         return FinetuneDataModule(new, batch_size, seed)
 
 
@@ -171,6 +132,8 @@ class RetrainStrategy(UpdateStrategy):
         self, new: Tensors, old: Tensors | None, batch_size: int, seed: int
     ) -> L.LightningDataModule:
         """Old and new data as one set."""
+        from tamp_ll.learning.datamodules import RetrainDataModule
+
         return RetrainDataModule(new, old, batch_size, seed)
 
 
@@ -185,6 +148,8 @@ class ReplayStrategy(UpdateStrategy):
         self, new: Tensors, old: Tensors | None, batch_size: int, seed: int
     ) -> L.LightningDataModule:
         """Balanced (old, new) minibatches; new data alone while there is no old data."""
+        from tamp_ll.learning.datamodules import FinetuneDataModule, ReplayDataModule
+
         if old is None or old[0].shape[0] == 0:
             return FinetuneDataModule(new, batch_size, seed)
         return ReplayDataModule(new, old, batch_size, seed)

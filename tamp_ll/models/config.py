@@ -16,6 +16,11 @@ TRAINER_ACCELERATORS = ("cpu", "gpu", "cuda", "auto")
 # `lightning`: a `lightning.Trainer` per fit. `plain`: the same steps in a bare PyTorch loop,
 # bit-identical on one CPU and without Lightning's per-step cost (docs/performance.md).
 TRAINER_LOOPS = ("lightning", "plain")
+# Lightning's precision names. `bf16-mixed` runs the forward pass under bf16 autocast (2.6x
+# the steps/s on a CPU with bf16 matrix instructions; docs/performance.md); the plain loop
+# honours the first two.
+TRAINER_PRECISIONS = ("32-true", "bf16-mixed", "16-mixed", "bf16-true", "64-true")
+PLAIN_PRECISIONS = ("32-true", "bf16-mixed")
 SAMPLING_BACKENDS = ("numpy", "torch")  # the float32 NumPy pass, or the torch reference
 DEFAULT_SAMPLING_STEPS = 10  # k: the reverse steps of a draw (chosen in docs/performance.md)
 
@@ -168,12 +173,18 @@ class TrainerSettings:
             raise ValueError(
                 f"unknown trainer.loop '{self.loop}' (choose from: {', '.join(TRAINER_LOOPS)})"
             )
+        if self.precision not in TRAINER_PRECISIONS:
+            raise ValueError(
+                f"unknown trainer.precision '{self.precision}' "
+                f"(choose from: {', '.join(TRAINER_PRECISIONS)})"
+            )
         if self.loop == "plain" and (
-            self.accelerator != "cpu" or self.devices != 1 or self.precision != "32-true"
+            self.accelerator != "cpu" or self.devices != 1 or self.precision not in PLAIN_PRECISIONS
         ):
             raise ValueError(
-                "trainer.loop=plain fits on one CPU at 32-true precision; "
-                "use trainer.loop=lightning for other accelerators, devices or precisions"
+                f"trainer.loop=plain fits on one CPU at {' or '.join(PLAIN_PRECISIONS)} "
+                "precision; use trainer.loop=lightning for other accelerators, devices or "
+                "precisions"
             )
         if self.accelerator not in TRAINER_ACCELERATORS:
             raise ValueError(

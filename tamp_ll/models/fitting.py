@@ -7,6 +7,7 @@ tensors avoids a per-sample DataLoader, which doubles the step time on a CPU.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 import signal
@@ -16,6 +17,7 @@ from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 import torch
 
+from tamp_ll.core import interrupts
 from tamp_ll.models.batching import (
     balanced_batch_sizes,
     balanced_steps,
@@ -133,7 +135,7 @@ def fit_module(
     settings = trainer or TrainerSettings()
     torch.manual_seed(seed)
     if settings.loop == "plain":
-        return _plain_fit(module, datamodule, epochs)
+        return _plain_fit(module, datamodule, epochs, settings.precision)
     _quiet_lightning()
     import lightning as L
 
@@ -148,6 +150,7 @@ def fit_module(
         enable_model_summary=False,
         num_sanity_val_steps=0,
         log_every_n_steps=1_000_000,
+        callbacks=[_safe_point_callback()],
     )
     try:
         fitter.fit(module, datamodule=datamodule)
@@ -158,12 +161,34 @@ def fit_module(
     return int(fitter.global_step)
 
 
-def _plain_fit(module: L.LightningModule, datamodule: Any, epochs: int) -> int:
+def _autocast(precision: str) -> Any:
+    """The forward pass's autocast context for a plain-loop precision (Lightning's own:
+    without the cast cache, which changes the weights' last bits)."""
+    if precision == "bf16-mixed":
+        return torch.autocast("cpu", dtype=torch.bfloat16, cache_enabled=False)
+    return contextlib.nullcontext()
+
+
+def _safe_point_callback() -> L.Callback:
+    """A Lightning callback that raises a pending Ctrl-C after every step (core/interrupts)."""
+    import lightning as L
+
+    class SafePoint(L.Callback):
+        def on_train_batch_end(self, *args: Any, **kwargs: Any) -> None:
+            interrupts.check()
+
+    return SafePoint()
+
+
+def _plain_fit(
+    module: L.LightningModule, datamodule: Any, epochs: int, precision: str = "32-true"
+) -> int:
     """Lightning's automatic optimization, step for step, in a bare loop; returns steps.
 
     Same order of work as a CPU `lightning.Trainer` (a `training_step`, `zero_grad`,
     `backward`, the optimizer's step; one pass of the loader per epoch), so the same torch
-    random draws and the same weights, bit for bit (tests/models/test_fitting.py).
+    random draws and the same weights, bit for bit (tests/models/test_fitting.py); at
+    `bf16-mixed` the training step runs under CPU bf16 autocast, as Lightning's plugin does.
     """
     module.train()
     optimizer = cast(torch.optim.Optimizer, module.configure_optimizers())
@@ -172,11 +197,13 @@ def _plain_fit(module: L.LightningModule, datamodule: Any, epochs: int) -> int:
     try:
         for _ in range(epochs):
             for batch_index, batch in enumerate(loader):
-                loss = cast(torch.Tensor, module.training_step(batch, batch_index))
+                with _autocast(precision):
+                    loss = cast(torch.Tensor, module.training_step(batch, batch_index))
                 optimizer.zero_grad(set_to_none=True)
                 loss.backward()
                 optimizer.step()
                 steps += 1
+                interrupts.check()  # a safe point: a pending Ctrl-C lands here
     except KeyboardInterrupt as exc:
         raise InterruptedFit("interrupted while fitting a model") from exc
     keep = getattr(module, "keep_optimizer_state", None)

@@ -205,7 +205,10 @@ class NSRTModel(nn.Module):
 
         Proposals outside the box or rejected by the classifier are discarded; if all
         `max_rejection_tries` are rejected, the in-box proposal the classifier likes best is
-        returned (or, if none lies in the box, the regressor's mean clipped into it).
+        returned (or, if none lies in the box, the regressor's mean clipped into it). The
+        proposals are only scored (the box, the classifier), never tested against the world,
+        so however many were drawn the call is one sample (samplers/base.py, "What counts as
+        a sample"); the number is a diagnostic.
         """
         tries = self.config.max_rejection_tries
         state = self.sampling_state()

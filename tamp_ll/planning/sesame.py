@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tamp_ll.core import interrupts
 from tamp_ll.core.interfaces import Domain, SampleOutcome, Sampler
 from tamp_ll.core.structs import GroundAtom, GroundOperator, Skeleton, State, Task
 from tamp_ll.planning.skeletons import SkeletonCache, SkeletonGenerator
@@ -72,7 +73,7 @@ class SampleAttempt:
     params: np.ndarray
     source: str
     valid: bool
-    cost: int = 1  # samples spent: a sampler's internal rejection tries count too
+    cost: int = 1  # samples spent: the params it tested (samplers/base.py's cost rule)
 
 
 @dataclass(frozen=True)
@@ -109,7 +110,9 @@ class PlanResult:
     params: list[np.ndarray]
     states: list[State]
     num_samples: int  # budget accounting: a failed problem counts B when B is finite
-    num_samples_drawn: int  # samples actually spent (sampler calls plus internal tries)
+    # Samples actually spent (samplers/base.py, "What counts as a sample"): every counted
+    # call's cost, plus the tries of a call that would have crossed B (`overrun`).
+    num_samples_drawn: int
     num_skeletons: int
     timings: Timings
     attempts: list[SampleAttempt] = field(repr=False)
@@ -117,6 +120,9 @@ class PlanResult:
     failure_reason: str | None = None
     # Unsolved problems: attempt indices of the longest valid prefix any refinement reached.
     partial_plan_attempts: list[int] = field(default_factory=list, repr=False)
+    # (source, cost) of the call that reported more than was left of B: its tries were
+    # spent, so they are drawn, but it was not simulated, so it is in no attempt.
+    overrun: tuple[str, int] | None = None
 
     @property
     def plan_length(self) -> int:
@@ -129,6 +135,8 @@ class PlanResult:
         counts: Counter[str] = Counter()
         for attempt in self.attempts:
             counts[attempt.source] += attempt.cost
+        if self.overrun is not None:
+            counts[self.overrun[0]] += self.overrun[1]
         return dict(sorted(counts.items()))
 
     @property
@@ -145,6 +153,7 @@ class _Search:
 
     attempts: list[SampleAttempt] = field(default_factory=list)
     spent: int = 0  # samples spent so far (the budget B counts these)
+    overrun: tuple[str, int] | None = None  # the call that would have crossed B
     longest_prefix: list[int] = field(default_factory=list)  # attempt indices
     sampling: float = 0.0
     simulation: float = 0.0
@@ -181,7 +190,15 @@ class SeSamEPlanner:
         )
 
     def solve(self, task: Task, sampler: Sampler, rng: np.random.Generator) -> PlanResult:
-        """Plan for one task within the sample budget."""
+        """Plan for one task within the sample budget.
+
+        Ctrl-C waits for a safe point here (before each sampler call): the worlds run
+        Python callbacks from C, where an interrupt raised at once would be dropped.
+        """
+        with interrupts.deferred():
+            return self._solve(task, sampler, rng)
+
+    def _solve(self, task: Task, sampler: Sampler, rng: np.random.Generator) -> PlanResult:
         start = time.perf_counter()
         search = _Search()
         budget = self.config.max_samples_total
@@ -214,6 +231,7 @@ class SeSamEPlanner:
         states, params, chosen = outcome if outcome is not None else ([], [], [])
         sampler.observe_plan(chosen)
         counted = search.spent if solved or budget is None else budget
+        drawn = search.spent + (search.overrun[1] if search.overrun is not None else 0)
         timings = Timings(
             task_planning_s=search.task_planning,
             sampling_s=search.sampling,
@@ -226,13 +244,14 @@ class SeSamEPlanner:
             params=params,
             states=states,
             num_samples=counted,
-            num_samples_drawn=search.spent,
+            num_samples_drawn=drawn,
             num_skeletons=tried,
             timings=timings,
             attempts=search.attempts,
             plan_attempts=chosen,
             failure_reason=None if solved else reason,
             partial_plan_attempts=[] if solved else search.longest_prefix,
+            overrun=search.overrun,
         )
 
     def _refine(
@@ -267,15 +286,18 @@ class SeSamEPlanner:
         while i < n:
             if budget is not None and search.spent >= budget:
                 return None, "budget"
+            interrupts.check()  # the safe point of every sampler call
             op = skeleton[i]
             left = None if budget is None else budget - search.spent
             t0 = time.perf_counter()
             raw, source, cost = sampler.sample_with_cost(states[i], op, rng, max_cost=left)
             t1 = time.perf_counter()
             if left is not None and cost > left:
-                # A call that would cross B ends the search: it is neither simulated nor
-                # counted, so no record is charged more than B (a failure counts B).
+                # A call that would cross B ends the search. It is not simulated (no attempt,
+                # no record, no outcome reported) and a failure is charged B, but the tries
+                # it reports were spent, so they are drawn (`PlanResult.overrun`).
                 search.sampling += t1 - t0
+                search.overrun = (source, cost)
                 return None, "budget"
             params = op.controller.clip(raw)
             next_state = self.domain.step(states[i], op, params)

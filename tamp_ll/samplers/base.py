@@ -4,6 +4,22 @@ A sampler *method* is one module plus one `conf/sampler/<name>.yaml` whose `_tar
 class. It declares the bank tables it needs (`required_models`) and which data they see in
 the offline study (`training_scope`: the evaluated domain's, or every domain's); experiments
 train the union of what their methods need and hand each method the bank with `attach`.
+
+What counts as a sample (the one cost rule of every `Sampler.sample_with_cost`; the same
+text is in docs/architecture.md). Params simulated or tested against the world are a
+sample: a simulated step (`Domain.step`), a domain's collision or feasibility check before
+simulation (the hand-crafted NavigateTo's tries, `Domain.proposal_rejected` under
+`proposal_precheck`). Params only scored, by a network or by arithmetic, are not: the
+mixture's aux-head scoring of candidates (the analytic aux signals z they are compared with
+are intended effects, nothing is simulated or checked), so neither the unchosen component's
+candidate nor `best_of_5`'s four unused candidates per component cost anything; NSRT's
+classifier and its rejections, and the check of params against the controller's box. A
+call's cost is the number of distinct params it tested, the returned ones included and
+counted once (their test and their simulation are one sample): 1 for a call that tests
+nothing before the planner simulates its params. B and `num_samples_drawn` count costs, M counts
+calls. A call that reports more than is left of B (`max_cost`; the shipped samplers stop
+their tries there) ends the search unsimulated: its tries are drawn (`num_samples_drawn`,
+`source_counts`, `PlanResult.overrun`), the failure is charged B (`num_samples`).
 """
 
 from __future__ import annotations
@@ -292,9 +308,10 @@ class LearnedSampler(CostedSampler):
 
         With `proposal_precheck` on, each draw is tested (clipped, as the planner will
         simulate it) with `Domain.proposal_rejected`; a rejected one is replaced by
-        `redraw()`, up to PROPOSAL_TRIES draws and `max_cost`. Every draw is a sample, as the
-        hand-crafted sampler's tries are; the last draw is returned when none passes.
-        Rejected draws leave no trace beyond the cost: the planner sees one call.
+        `redraw()`, up to PROPOSAL_TRIES draws and `max_cost`. Every draw is tested, so
+        every draw is a sample (the cost rule above), as the hand-crafted sampler's tries
+        are; the last draw is returned when none passes. Rejected draws leave no trace
+        beyond the cost: the planner sees one call. Off, nothing is tested: cost 1.
         """
         if not self.proposal_precheck:
             return params, 1

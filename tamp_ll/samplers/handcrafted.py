@@ -23,8 +23,9 @@ class HandcraftedDomain(Protocol):
         rng: np.random.Generator,
         max_tries: int | None = None,
     ) -> tuple[np.ndarray, int]:
-        """(params, internal tries <= `max_tries`): every try, rejected ones included, counts
-        as a sample."""
+        """(params, internal tries <= `max_tries`): the params it tested against the world
+        (a collision check), rejected ones and the returned one included; each is a sample
+        (samplers/base.py, "What counts as a sample")."""
         ...
 
 

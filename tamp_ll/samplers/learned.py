@@ -93,7 +93,8 @@ class NSRTSampler(LearnedSampler):
         max_cost: int | None = None,
     ) -> tuple[np.ndarray, str, int]:
         """An accepted proposal of the operator's model (pre-checked), or a base draw while
-        it has none."""
+        it has none. The classifier's rejections are network scores, not samples (the cost
+        rule, samplers/base.py): the cost is 1, or the pre-check's draws."""
         bank = self.require_bank()
         model = bank.get(NSRT.kind, specialized_key(self.domain, ground_op))
         if model is None:

@@ -128,7 +128,9 @@ class GeometricWeighting(Weighting):
 
     `candidates_per_component` > 1 is the authors' unreported option: each learned component
     proposes that many candidates per call and the one with the lowest aux error stands for
-    it (its error is the component's); 1 is the paper's mixture.
+    it (its error is the component's); 1 is the paper's mixture. Scoring tests nothing
+    against the world, so the call costs what the one returned candidate costs (samplers/
+    base.py, "What counts as a sample"): the unused ones are never tested.
     """
 
     def __init__(self, candidates_per_component: int = 1) -> None:

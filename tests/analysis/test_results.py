@@ -96,6 +96,7 @@ def out_of(main, *dirs: Path, out: Path, name: str) -> str:
 def test_a_collected_lifelong_study_aggregates_like_its_multirun(tmp_path, capsys):
     multirun = lifelong_multirun(tmp_path / "multirun")
     study = tmp_path / "docs" / "results" / "lifelong"
+    study.parent.mkdir(parents=True)  # collect makes the study dir, never missing parents
     results.main(["collect", str(multirun), str(study)])
     printed = capsys.readouterr().out.splitlines()
     assert printed[-1] == (

@@ -113,6 +113,10 @@ CASES = [
     (["experiment=offline", "offline.bank_checkpoint=/nonexistent.pt"], "not found"),
     (["experiment=offline", "offline.bank_checkpoint={corrupt}"], "corrupt bank checkpoint"),
     (["experiment=offline", "offline.eval_samplers=[uniform,nosuch]"], "unknown sampler"),
+    (
+        ["experiment=offline", "features=scene", "offline.bank_checkpoint={books_bank}"],
+        "the bank's models read features=operator; this run uses features=scene",
+    ),
     (["experiment=offline", "offline.eval_samplers=[uniform,uniform]"], "twice"),
     (["experiment=offline", "offline.eval_samplers=[]"], "empty"),
     # Settings without a schema are typed by their constructor's annotations.

@@ -53,7 +53,8 @@ def test_benchmark_writes_every_section(benchmark_run):
     assert training["batch_size"] == 8 and training["steps"] >= 2
     assert set(training["plain_loop_ms"]) == {"forward", "backward", "optimizer", "total"}
     loops = training["loops"]
-    assert set(loops) == {"lightning", "plain"} and loops["plain"]["steps"] == training["steps"]
+    assert set(loops) == {"lightning", "plain", "plain, bf16-mixed"}
+    assert loops["plain"]["steps"] == loops["plain, bf16-mixed"]["steps"] == training["steps"]
     side = result["side_by_side"]
     assert set(side["samplers"]) == {
         "uniform",

@@ -300,3 +300,122 @@ def test_competence_state_survives_a_kill_mid_chunk(competence_reference, tmp_pa
     reference = stable(jsonl(competence_reference / "metrics.jsonl"))
     assert stable(jsonl(run_dir / "metrics.jsonl")) == reference
     assert competence_state(run_dir) == competence_state(competence_reference)
+
+
+def corrupt_copy(reference: Path, tmp_path: Path, damage) -> Path:
+    """A copy of the finished reference run, marked interrupted, with `damage(run_dir)` done."""
+    import shutil
+
+    run_dir = tmp_path / "damaged"
+    shutil.copytree(reference, run_dir)
+    record = json.loads((run_dir / "run.json").read_text())
+    (run_dir / "run.json").write_text(json.dumps({**record, "status": "interrupted"}))
+    damage(run_dir)
+    return run_dir
+
+
+def cut_lines(path: Path, keep: int, torn: str = "") -> None:
+    lines = path.read_text().splitlines(keepends=True)
+    path.write_text("".join(lines[:keep]) + torn)
+
+
+def remove(path: Path) -> None:
+    import shutil
+
+    shutil.rmtree(path) if path.is_dir() else path.unlink()
+
+
+RESUME_DAMAGE = {
+    # A log shorter than state.json's counters would end with wrong totals: refused.
+    "metrics cut to 5 lines": (
+        lambda d: cut_lines(d / "metrics.jsonl", 5),
+        "metrics.jsonl holds 5",
+    ),
+    "metrics' last line torn": (
+        lambda d: cut_lines(d / "metrics.jsonl", 7, '{"index": 7, "sol'),
+        "metrics.jsonl holds 7",
+    ),
+    "plans cut": (lambda d: cut_lines(d / "plans.jsonl", 0), "plans.jsonl holds 0"),
+    "cycles cut": (lambda d: cut_lines(d / "cycles.jsonl", 1), "cycles.jsonl holds 1"),
+    # Without its state a resume cannot know where the run stopped: refused, not restarted.
+    "state missing": (lambda d: remove(d / "workspace" / "state.json"), "state.json is missing"),
+    "workspace removed": (lambda d: remove(d / "workspace"), "workspace is missing"),
+    "state foreign": (
+        lambda d: (d / "workspace" / "state.json").write_text('{"foo": 1}'),
+        "state.json is not a lifelong stream state",
+    ),
+    "state garbage": (
+        lambda d: (d / "workspace" / "state.json").write_text("{garbage"),
+        "state.json is not readable JSON",
+    ),
+    "domains garbage": (
+        lambda d: (d / "domains.json").write_text("[1, 2"),
+        "domains.json is not readable JSON",
+    ),
+    "store file garbage": (
+        lambda d: (d / "store" / "problem-000003.npz").write_bytes(b"PK\x03garbage"),
+        "corrupt dataset file",
+    ),
+    "store file missing": (
+        lambda d: (d / "store" / "problem-000003.npz").unlink(),
+        "misses problem 3",
+    ),
+    "bank corrupt": (
+        lambda d: next((d / "workspace").glob("bank-*.pt")).write_bytes(b"\x00garbage"),
+        "corrupt bank checkpoint",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(RESUME_DAMAGE))
+def test_resume_refuses_state_it_cannot_continue_correctly(case, reference, tmp_path, capsys):
+    from tests.experiments.test_bad_input import run_in_process, snapshot
+
+    damage, fragment = RESUME_DAMAGE[case]
+    run_dir = corrupt_copy(reference, tmp_path, damage)
+    before = snapshot(run_dir)
+    cache = reference.parent / "cache"
+    argv = [*TINY, f"aux_norm.cache_dir={cache}", f"hydra.run.dir={run_dir}", "resume=true"]
+    code, lines = run_in_process(argv, capsys)
+    assert code == 2 and len(lines) == 1, lines
+    assert lines[0].startswith("error: resume=true: ") and fragment in lines[0], lines[0]
+    assert snapshot(run_dir) == before  # run.json, .hydra and run.log untouched
+
+
+def test_resume_of_a_run_killed_before_its_first_problem_starts_from_zero(tmp_path):
+    run_dir = tmp_path / "early"
+    killed = run(run_dir, env={"TAMP_LL_FAULT": "planned:0"}, check=False)
+    assert killed.returncode == -9
+    assert not (run_dir / "workspace" / "state.json").exists()
+    (run_dir / "store" / "problem-000000.npz").unlink()  # the only trace of problem 0
+    run(run_dir, "resume=true")
+    assert [r["index"] for r in jsonl(run_dir / "metrics.jsonl")] == list(range(8))
+
+
+@pytest.mark.parametrize(
+    "override",
+    ["domain.container_width=[-5,-2]", "domain=cups", "++domain.num_obstacles=2"],
+)
+def test_lifelong_refuses_domain_overrides_it_would_ignore(override, tmp_path, capsys):
+    from tests.experiments.test_bad_input import run_in_process
+
+    run_dir = tmp_path / "never"
+    code, lines = run_in_process([*TINY, override, f"hydra.run.dir={run_dir}"], capsys)
+    assert code == 2 and len(lines) == 1 and f"'{override}'" in lines[0], lines
+    assert "lifelong.domains" in lines[0] and not run_dir.exists()
+
+
+def test_lifelong_applies_feature_settings_to_every_stream_domain(tmp_path, capsys):
+    from omegaconf import OmegaConf
+
+    from tamp_ll.experiments.lifelong import stream_domain_node
+    from tests.experiments.test_bad_input import run_in_process
+
+    cfg = OmegaConf.create({"features": {"name": "scene", "neighbors": 2}})
+    for name in ("books", "boxes"):
+        assert stream_domain_node(cfg, name)["features"] == {"name": "scene", "neighbors": 2}
+    run_dir = tmp_path / "never"  # a bad setting now reaches the domains, and is refused
+    argv = [*TINY, "features=scene", "+features.neighbors=-2", f"hydra.run.dir={run_dir}"]
+    code, lines = run_in_process(argv, capsys)
+    assert code == 2 and len(lines) == 1 and "neighbors" in lines[0], lines
+    assert not run_dir.exists()

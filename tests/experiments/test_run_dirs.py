@@ -12,9 +12,25 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 
 
+_CHILDREN: list[subprocess.Popen] = []
+
+
+@pytest.fixture(autouse=True)
+def kill_children():
+    """No test leaves a run behind, whether it passes, fails or times out."""
+    yield
+    while _CHILDREN:
+        proc = _CHILDREN.pop()
+        if proc.poll() is None:
+            proc.kill()
+        proc.communicate()
+
+
 def start(*overrides: str, cwd: Path = REPO) -> subprocess.Popen:
     cmd = [sys.executable, "-m", "tamp_ll.run", "experiment=solve", "progress=false", *overrides]
-    return subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    _CHILDREN.append(proc)
+    return proc
 
 
 def wait_for(predicate, timeout: float = 120.0) -> None:
@@ -50,14 +66,16 @@ def test_runs_started_together_get_their_own_default_dirs(tmp_path):
         proc.communicate(timeout=300)
         assert proc.returncode == 0
     runs = sorted((tmp_path / "outputs" / "solve" / "books").iterdir())
-    assert len(runs) == 2 and runs[0].name.endswith(runs[0].name[-6:])
+    assert len(runs) == 2 and runs[0].name != runs[1].name
+    for run in runs:  # each dir is named for its own run's id
+        assert run.name.endswith(f"_{lines(run / 'metrics.jsonl')[0]['run_id']}")
     seeds = {lines(run / "metrics.jsonl")[0]["seed"] for run in runs}
     ids = {lines(run / "metrics.jsonl")[0]["run_id"] for run in runs}
     assert seeds == {0, 1} and len(ids) == 2
     assert all(f"_seed{lines(run / 'metrics.jsonl')[0]['seed']}_" in run.name for run in runs)
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
 def test_interrupt_keeps_partial_results_and_says_so_in_one_line(sig, tmp_path):
     proc = start("num_problems=200", f"hydra.run.dir={tmp_path}")
     wait_for(lambda: len(lines(tmp_path / "metrics.jsonl")) >= 2)
@@ -99,3 +117,29 @@ def test_a_run_dir_named_like_a_multirun_job_works(tmp_path):
     assert proc.returncode == 0, err[-2000:]
     assert json.loads((run_dir / "run.json").read_text())["status"] == "finished"
     assert len(lines(run_dir / "metrics.jsonl")) == 1
+
+
+@pytest.mark.parametrize("delay_s", [0.3, 1.5, 4.0])
+def test_a_signal_during_start_up_is_one_line_and_leaves_no_running_status(delay_s, tmp_path):
+    # Start-up (imports, validation, claiming the dir, Hydra) takes seconds: a SIGTERM
+    # anywhere in it ends with exit 130 and one line, never with a run stuck at `running`.
+    run_dir = tmp_path / "run"
+    proc = start("num_problems=200", f"hydra.run.dir={run_dir}")
+    time.sleep(delay_s)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err[-3000:]
+    message = err.strip().splitlines()
+    assert len(message) == 1 and message[0].startswith("interrupted "), err
+    status = (
+        json.loads((run_dir / "run.json").read_text()) if (run_dir / "run.json").exists() else {}
+    )
+    assert status.get("status") in (None, "interrupted"), status
+
+
+def test_a_non_ascii_run_dir_works(tmp_path):
+    run_dir = tmp_path / "résumé_ünïcode"
+    proc = start("num_problems=1", "planner.max_samples_total=300", f"hydra.run.dir='{run_dir}'")
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0, err[-2000:]
+    assert json.loads((run_dir / "run.json").read_text())["status"] == "finished"

@@ -167,10 +167,11 @@ def test_resume_refuses_changed_domain_configs(stream, tmp_path):
     domains = json.loads((run_dir / "domains.json").read_text())
     domains["toy"]["num_slots"] = 4
     (run_dir / "domains.json").write_text(json.dumps(domains))
+    before = {p: p.read_bytes() for p in sorted(run_dir.rglob("*")) if p.is_file()}
     proc = tamp_ll(tmp_path, *TOY_STREAM, f"hydra.run.dir={run_dir}", "resume=true", check=False)
-    # Found at run time (validate sees no run dir): the one-line failure of run-time checks.
-    assert proc.returncode == 1 and "error: the domain configs differ" in proc.stderr
-    assert (run_dir / "plans.jsonl").read_bytes() == (stream / "plans.jsonl").read_bytes()
+    # Refused before the run dir is touched (the resume check runs with the lock held).
+    assert proc.returncode == 2 and "error: resume=true: the domain configs differ" in proc.stderr
+    assert {p: p.read_bytes() for p in sorted(run_dir.rglob("*")) if p.is_file()} == before
 
 
 def test_a_solve_run_stores_its_seed_and_stream_so_verify_regenerates_every_task(tmp_path):

@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 import torch
 
+from tamp_ll.learning.datamodules import ReplayDataModule
 from tamp_ll.learning.dataset import TransitionDataset
 from tamp_ll.learning.records import TransitionRecord
 from tamp_ll.learning.strategies import (
     FinetuneStrategy,
-    ReplayDataModule,
     ReplayStrategy,
     RetrainStrategy,
     reservoir_indices,
@@ -183,3 +183,31 @@ def test_an_update_refits_the_ranges_exactly_when_the_strategy_says_so():
         spans[strategy.refit_ranges] = (before[0].item(), model.x_span[0].item())
     assert spans[False] == (2.0, 2.0)  # finetune keeps the first fit's ranges
     assert spans[True] == (2.0, 10.0)  # refitted on the new data
+
+
+@pytest.mark.parametrize("num_rows, capacity", [(6, 2), (9, 3)])
+def test_the_reservoir_keeps_every_row_with_probability_capacity_over_rows(num_rows, capacity):
+    # Algorithm R's draw for row r is uniform on [0, r]: an off-by-one there ([0, r)) keeps
+    # the first rows with probability (capacity - 1) / (num_rows - 1) instead.
+    seeds = 3000
+    kept = np.zeros(num_rows)
+    for seed in range(seeds):
+        slots = reservoir_slots(num_rows, capacity, seed, "Pick")
+        assert len(set(slots.tolist())) == capacity and list(slots) == sorted(slots)
+        kept[slots] += 1
+    expected = capacity / num_rows
+    tolerance = 5 * np.sqrt(expected * (1 - expected) / seeds)  # 5 standard errors
+    np.testing.assert_allclose(kept / seeds, expected, atol=tolerance)
+
+
+def test_choosing_a_strategy_imports_neither_torch_nor_lightning():
+    # A run that trains nothing (a uniform solve) validates its strategy: seconds saved.
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; import tamp_ll.learning.strategies as s; s.ReplayStrategy(); "
+        "print(sorted(m for m in ('torch', 'lightning') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

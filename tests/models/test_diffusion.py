@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import torch
 
-from tamp_ll.learning.strategies import RetrainDataModule
+from tamp_ll.learning.datamodules import RetrainDataModule
 from tamp_ll.models.config import DiffusionConfig
 from tamp_ll.models.diffusion import DiffusionModel, cosine_betas
 

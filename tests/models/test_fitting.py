@@ -72,7 +72,7 @@ def _same_weights_and_adam(a, b) -> bool:
 
 
 def test_the_plain_loop_fits_the_same_weights_as_lightning_bit_for_bit():
-    from tamp_ll.learning.strategies import ReplayDataModule, RetrainDataModule
+    from tamp_ll.learning.datamodules import ReplayDataModule, RetrainDataModule
     from tamp_ll.models.config import TrainerSettings
 
     lightning_model, plain_model, tensors = _diffusion_pair()
@@ -88,12 +88,27 @@ def test_the_plain_loop_fits_the_same_weights_as_lightning_bit_for_bit():
     assert not plain_model.training  # handed back in eval mode, as after a Lightning fit
 
 
+def test_the_plain_loop_at_bf16_mixed_fits_as_lightnings_plugin_does():
+    from tamp_ll.learning.datamodules import RetrainDataModule
+    from tamp_ll.models.config import TrainerSettings
+
+    lightning_model, plain_model, tensors = _diffusion_pair()
+    _, fp32_model, _ = _diffusion_pair()
+    for loop, model in (("lightning", lightning_model), ("plain", plain_model)):
+        settings = TrainerSettings(loop=loop, precision="bf16-mixed")
+        assert model.fit(RetrainDataModule(tensors, None, 64, 0), 3, 0, settings) == 15
+    fp32_model.fit(RetrainDataModule(tensors, None, 64, 0), 3, 0, TrainerSettings(loop="plain"))
+    assert _same_weights_and_adam(lightning_model, plain_model)
+    assert not _same_weights_and_adam(fp32_model, plain_model)  # bf16 did change the steps
+    assert all(p.dtype == torch.float32 for p in plain_model.parameters())  # fp32 master weights
+
+
 def test_the_plain_nsrt_fit_matches_lightning():
     import copy
 
     import numpy as np
 
-    from tamp_ll.learning.strategies import RetrainDataModule
+    from tamp_ll.learning.datamodules import RetrainDataModule
     from tamp_ll.models.config import TrainerSettings
     from tamp_ll.models.fitting import seeded_init
     from tamp_ll.models.nsrt import NSRTModel
@@ -118,7 +133,8 @@ def test_the_plain_nsrt_fit_matches_lightning():
     "settings, message",
     [
         ({"loop": "fast"}, "unknown trainer.loop 'fast'"),
-        ({"loop": "plain", "precision": "bf16-mixed"}, "trainer.loop=plain fits on one CPU"),
+        ({"loop": "plain", "precision": "16-mixed"}, "trainer.loop=plain fits on one CPU"),
+        ({"precision": "bf17"}, "unknown trainer.precision 'bf17'"),
         ({"loop": "plain", "devices": 2}, "trainer.loop=plain fits on one CPU"),
     ],
 )

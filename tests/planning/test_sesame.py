@@ -162,16 +162,19 @@ def _solve_costly(cost, honours_cap, **config):
 
 
 def test_no_record_is_charged_more_than_the_budget():
-    # B = 5, 3 samples per call: the second call would bring the total to 6 > B.
+    # B = 5, 3 samples per call: the second call would bring the total to 6 > B. It is not
+    # simulated and the failure is charged B, but its 3 tries were spent: drawn 6.
     ignored, sampler = _solve_costly(3, False, max_samples_total=5, max_samples_per_step=5)
     assert sampler.caps == [5, 2]
     assert not ignored.solved and ignored.failure_reason == "budget"
-    assert ignored.num_samples == 5 and ignored.num_samples_drawn == 3
-    assert len(ignored.attempts) == 1 and ignored.source_counts == {"script_s0": 3}
+    assert ignored.num_samples == 5 and ignored.num_samples_drawn == 6
+    assert len(ignored.attempts) == 1 and ignored.overrun == ("script_s1", 3)
+    assert ignored.source_counts == {"script_s0": 3, "script_s1": 3}
     # A sampler that stops its internal tries at the remaining budget solves within B.
     capped, sampler = _solve_costly(3, True, max_samples_total=5, max_samples_per_step=5)
     assert sampler.caps == [5, 2]
     assert capped.solved and capped.num_samples == capped.num_samples_drawn == 5
+    assert capped.overrun is None
     assert [a.cost for a in capped.attempts] == [3, 2]
     # Without a budget the sampler is never capped.
     free, sampler = _solve_costly(3, True, max_samples_total=None)

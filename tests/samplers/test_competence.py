@@ -178,8 +178,10 @@ def test_outcomes_are_reported_only_for_counted_calls():
         backend=InOrderPlanner(2),
     )  # fmt: skip
     result = planner.solve(task, recorder, np.random.default_rng(0))
-    # The first call is counted (3 of B = 5); the second would cross B: not counted, no outcome.
+    # The first call is counted (3 of B = 5); the second would cross B: not simulated, no
+    # outcome (its 3 tries are drawn all the same).
     assert not result.solved and len(result.attempts) == 1
+    assert (result.num_samples, result.num_samples_drawn) == (5, 6)
     first_op = result.attempts[0].ground_op
     assert recorder.outcomes == [SampleOutcome(first_op, "costly", True, 3)]
     assert recorder.plans == [[]]

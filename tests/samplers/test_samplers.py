@@ -153,7 +153,7 @@ def test_nsrt_rejects_what_the_classifier_dislikes_and_falls_back_when_all_are_r
     good = phi[:, 0] > 0.0  # the classifier learns: only positive params succeed
     model = NSRTModel(1, 1, [-1.0], [1.0], {"hidden_dim": 32, "max_rejection_tries": 50})
     model.fit_ranges(x)
-    from tamp_ll.learning.strategies import RetrainDataModule
+    from tamp_ll.learning.datamodules import RetrainDataModule
 
     regressor = RetrainDataModule(model.regressor_tensors(x, phi), None, 512, 0)
     classifier = RetrainDataModule(model.classifier_tensors(x, phi, good), None, 512, 1)

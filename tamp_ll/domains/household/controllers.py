@@ -48,7 +48,13 @@ from tamp_ll.domains.household.kinematics import (
     yaw_of,
 )
 from tamp_ll.domains.household.physics import (
+    FRESH_AFTER,
+    FRESH_DROP,
     HAND_RADIUS,
+    HOLD_STEPS,
+    HOLD_TILT,
+    HOLD_TILTED_STEPS,
+    HOLD_TOL,
     TIME_STEP,
     PhysicsWorld,
     panel_world_pose,
@@ -83,6 +89,12 @@ PENETRATION_TOL = 0.005  # after settling, deeper contact than this is interpene
 WIPE_GAP = 0.01
 LAYOUT_CACHE = "household_layout"  # state.cache key of the built scene (physics.py)
 IDENTITY_QUAT = (0.0, 0.0, 0.0, 1.0)
+
+
+def upright(quat: np.ndarray) -> bool:
+    """A body's up axis within HOLD_TILT of vertical."""
+    x, y = float(quat[0]), float(quat[1])
+    return 1.0 - 2.0 * (x * x + y * y) >= math.cos(HOLD_TILT)
 
 
 def pressed_flat(state: State, tool: Object) -> bool:
@@ -209,6 +221,16 @@ class HouseholdControllers:
         steps = max(1, round(seconds / TIME_STEP))
         return world.free_drift(watched, steps, [world.body_of[o] for o in movables])
 
+    def hold_drift(self, state: State, steps: int = HOLD_STEPS) -> float:
+        """Largest displacement (m) of any object not held over `steps` of simulation from
+        `state` as every step starts it (physics.py, "At rest")."""
+        world = self.physics
+        world.invalidate()
+        world.sync(state)
+        movables = state.objects_of_type(MOVABLE)
+        watched = [world.body_of[o] for o in movables if state[o][HELD_IDX] < 0.5]
+        return world.free_drift(watched, steps, [world.body_of[o] for o in movables])
+
     # ----- controllers ------------------------------------------------------------------
     def _navigate(
         self, state: State, obj: Object, params: np.ndarray, target_frame: bool
@@ -306,7 +328,18 @@ class HouseholdControllers:
         world.sync(state)
         world.move(obj, center, quat)
         movables = [world.body_of[o] for o in state.objects_of_type(MOVABLE)]
-        if not world.settle(self.settle_steps, movables):
+        fresh = world.drop_height(body) > FRESH_DROP  # a fall: the fresh world's result
+        if not fresh:
+            at_rest = world.settle(self.settle_steps, movables, supported=(body,))
+            fresh = world.settled_steps > FRESH_AFTER  # a long tumble all the same
+        if fresh:
+            world.rebuild()
+            world.sync(state)
+            world.move(obj, center, quat)
+            body = world.body_of[obj]
+            movables = [world.body_of[o] for o in state.objects_of_type(MOVABLE)]
+            at_rest = world.settle(self.settle_steps, movables, supported=(body,))
+        if not at_rest:
             return self._fail("place: not at rest")
         updates: dict[Object, np.ndarray] = {}
         for other in state.objects_of_type(MOVABLE):
@@ -329,6 +362,9 @@ class HouseholdControllers:
         result = state.with_updates(updates)
         if not placement_holds(result, name, objs):
             return self._fail("place: relation does not hold")
+        steps = HOLD_STEPS if upright(settled_quat) else HOLD_TILTED_STEPS
+        if self.hold_drift(result, steps) > HOLD_TOL:
+            return self._fail("place: not at rest from the stored poses")
         return result
 
     def _abstract_step(self, state: State, name: str, objs: tuple[Object, ...]) -> State | None:

@@ -1,10 +1,12 @@
 """The pybullet side: one DIRECT client per domain, a scene rebuilt from a State, queries.
 
 The scene (static bodies and the shapes of the movables) is a function of the state's static
-features, so it is rebuilt only when a state of another problem arrives. Before a physics
-settle the world is restored to the snapshot taken right after building (no contact caches
-left from earlier simulations) and every pose is reset from the state, so a step's result
-never depends on what was simulated before.
+features, so it is rebuilt only when a state of another problem arrives (or on `rebuild`).
+Before a physics settle the world is restored to the snapshot taken right after building
+(no contact caches left from earlier simulations) and every pose is reset from the state,
+so a step's result depends on what was simulated before only by the ~1e-10 m that
+restoreState leaves behind; a fall or a long tumble, which would amplify that, settles in
+a world built afresh (FRESH_DROP, FRESH_AFTER).
 """
 
 from __future__ import annotations
@@ -41,17 +43,61 @@ ROBOT_HEIGHT = 1.0
 HAND_RADIUS = 0.03
 MOVABLE_MASS = 0.3
 FRICTION = 0.9
+# A can's rolling and spinning friction (m, the lever arm of the resisting torque; boxes have
+# none). Without it a can lying on its side in pybullet rolls on for seconds and speeds up
+# (up to 45 mm/s over 2 s from rest), and a can dropped into a bin ends wherever the
+# rolling's chaos takes it (issue 35).
+ROLLING_FRICTION = 0.001
 TIME_STEP = 1.0 / 240.0
 SOLVER_ITERATIONS = 20
 COLLISION_TOL = 1e-3  # teleported bodies may touch; deeper than this is a collision
 QUERY_MARGIN = 0.01  # broadphase box growth around a queried body
 PARKED = (0.0, 0.0, -20.0)  # where the hand waits while an object settles
 STATE_DECIMALS = 7  # settled poses are rounded, so float noise never reaches the state
-# At rest (docs/household.md, "Settling"): every watched body slower than these for
-# REST_STEPS consecutive steps; a body falling from rest reaches REST_SPEED in one step.
+# At rest (docs/household.md, "At rest", issue 35 for all but the first rule): every
+# watched body slower than these for REST_STEPS consecutive steps; a body falling from rest
+# reaches REST_SPEED in one step.
 REST_SPEED = 0.005  # m/s
 REST_SPIN = 0.05  # rad/s
 REST_STEPS = 5
+# ... and the released body supported: a body balanced on an edge is still for those steps
+# and then tips off. Supported: its centre of mass at least SUPPORT_MARGIN inside the convex
+# hull, seen from above, of its contact points (at most SUPPORT_CONTACT_DISTANCE apart: a
+# box on a face gives the corners of the overlap) and, where those fall short, of the
+# points of a SUPPORT_GRID^2 grid over it whose vertical meets another body at most
+# SUPPORT_GAP under it (a contact manifold samples a can's or a mug's round bottom at 2-4
+# points). Calm but unsupported: simulated on (checked again once calm and moved by
+# SAME_POSE), so it falls, or fails at the settle's cap.
+SUPPORT_MARGIN = 0.001  # m
+SUPPORT_CONTACT_DISTANCE = 0.001  # m
+SUPPORT_GRID = 6
+SUPPORT_GAP = 0.002  # m
+# A ray that starts less than ~2 mm inside a body still hits it (at fraction 0): the grid's
+# rays start this far inside.
+SUPPORT_RAY_INSET = 0.005  # m
+SAME_POSE = 1e-4  # m (and quaternion entries): a support verdict holds while poses stay
+HULL_RESOLUTION = 1e-6  # m: support points closer than this are one point of the hull
+# ... and reproducible: pybullet's restoreState leaves solver state behind (the same settle
+# differs by ~1e-10 m at its first step depending on what ran before), which a long tumble
+# (a learned release 15 cm over a bin's floor) amplifies to centimetres and other outcomes.
+# A settle longer than FRESH_AFTER steps is simulated again in a world built afresh
+# (resetSimulation and rebuild, 4-9 ms), whose result no history changes, and that result
+# stands. Released 5 mm over a face (the hand-crafted samplers), bodies rest in 6-30 steps.
+# A release more than FRESH_DROP over what is under it (a fall, then a tumble) goes to the
+# fresh world at once: the choice is then made before any simulation, so no history
+# decides it (a leaky run may come to rest quickly where another tumbles for 0.7 s).
+FRESH_AFTER = 48  # steps (0.2 s)
+FRESH_DROP = 0.02  # m
+# ... and the stored result itself at rest: every later step, and experiment=verify,
+# restart the world from the stored poses with no contact history, and a body resting
+# tilted on others (a book on a pile, a rag on a sink's edge) can hold only through the
+# contacts its settle built up. Simulated HOLD_STEPS from the stored state (HOLD_TILTED_STEPS
+# when the released body is tilted: a food box leaning in a trash can stays still for 1 s
+# and then topples), no movable may move more than HOLD_TOL.
+HOLD_STEPS = 48  # 0.2 s
+HOLD_TOL = 0.001  # m
+HOLD_TILT = 0.1  # rad: a body whose up axis is further than this from vertical is tilted
+HOLD_TILTED_STEPS = 480  # 2 s, experiment=verify's check
 SWEEP_STEP = 0.02  # a swept body is checked at least this often along its path
 RAY_SKIP = 1e-4  # a segment check restarts this far past a body it ignores
 DRIFT_EVERY = 12  # free_drift measures displacements every 50 ms
@@ -127,6 +173,7 @@ class PhysicsWorld:
         self._pristine = -1
         self._synced: int | None = None  # token of the state the poses match
         self._moved: set[Object] = set()  # movables teleported by queries since the sync
+        self.settled_steps = 0  # steps the last settle simulated
         self._shapes: dict[tuple, tuple[int, int]] = {}
         # Bodies loaded from a model: their box centre from the pybullet origin (state frame)
         # and their rest tilt (others: centred, upright).
@@ -142,6 +189,10 @@ class PhysicsWorld:
             self.client = -1
 
     # ----- building -------------------------------------------------------------------
+    def rebuild(self) -> None:
+        """Build the scene afresh at the next `sync` (a world no earlier simulation touched)."""
+        self.key = None
+
     def load(self, state: State) -> None:
         """Build the state's scene unless it is the one already built."""
         key = layout_key(state)
@@ -197,6 +248,11 @@ class PhysicsWorld:
             physicsClientId=self.client,
         )  # fmt: skip
         p.changeDynamics(body, -1, lateralFriction=FRICTION, physicsClientId=self.client)
+        if mass > 0 and geom == p.GEOM_CYLINDER:
+            p.changeDynamics(
+                body, -1, rollingFriction=ROLLING_FRICTION, spinningFriction=ROLLING_FRICTION,
+                physicsClientId=self.client,
+            )  # fmt: skip
         if mass > 0:
             self._never_sleep(body)
         return body
@@ -456,19 +512,100 @@ class PhysicsWorld:
         for body, (position, orientation) in zip(movables, poses, strict=True):
             p.resetBasePositionAndOrientation(body, position, orientation, physicsClientId=c)
 
-    def settle(self, max_steps: int, watched: list[int]) -> bool:
+    def support_margin(self, body: int) -> float:
+        """How far (m) the body's centre of mass lies inside the convex hull, seen from
+        above, of its support points (negative outside; -inf when they span no area)."""
+        return hull_margin(self._contact_points(body) + self._probe_support(body), self._com(body))
+
+    def drop_height(self, body: int) -> float:
+        """How far the body's box bottom lies over the first body under its centre (inf:
+        none within 2 m)."""
+        c = self.client
+        low, high = p.getAABB(body, physicsClientId=c)
+        x, y = (low[0] + high[0]) / 2, (low[1] + high[1]) / 2
+        start = low[2] - RAY_SKIP
+        hit = p.rayTest([x, y, start], [x, y, start - 2.0], physicsClientId=c)[0]
+        return math.inf if hit[0] < 0 else float(low[2] - hit[3][2])
+
+    def supported(self, body: int) -> bool:
+        """`support_margin` at least SUPPORT_MARGIN; the grid's rays (0.25 ms) are cast only
+        when the contact points alone fall short."""
+        com = self._com(body)
+        contacts = self._contact_points(body)
+        if hull_margin(contacts, com) >= SUPPORT_MARGIN:
+            return True
+        return hull_margin(contacts + self._probe_support(body), com) >= SUPPORT_MARGIN
+
+    def _com(self, body: int) -> tuple[float, float]:
+        position = p.getBasePositionAndOrientation(body, physicsClientId=self.client)[0]
+        return position[0], position[1]
+
+    def _contact_points(self, body: int) -> list[tuple[float, float]]:
+        return [
+            (point[5][0], point[5][1])
+            for point in p.getContactPoints(bodyA=body, physicsClientId=self.client)
+            if point[8] <= SUPPORT_CONTACT_DISTANCE
+        ]
+
+    def _probe_support(self, body: int) -> list[tuple[float, float]]:
+        """Points of a grid over the body's box where another body lies at most SUPPORT_GAP
+        under the body. Along each vertical (rays from inside a body do not hit it): down
+        from above, the body's top; on down from inside it, the surface under it; up from
+        inside that surface, the body's underside."""
+        c = self.client
+        low, high = p.getAABB(body, physicsClientId=c)
+        n = SUPPORT_GRID
+        xs = [low[0] + (high[0] - low[0]) * (i + 0.5) / n for i in range(n)]
+        ys = [low[1] + (high[1] - low[1]) * (j + 0.5) / n for j in range(n)]
+        grid = [(x, y) for x in xs for y in ys]
+        top, bottom = high[2] + SUPPORT_GAP, low[2] - SUPPORT_GAP
+        hits = p.rayTestBatch(
+            [[x, y, top] for x, y in grid], [[x, y, bottom] for x, y in grid], physicsClientId=c
+        )
+        tops = [(x, y, h[3][2]) for (x, y), h in zip(grid, hits, strict=True) if h[0] == body]
+        if not tops:
+            return []
+        hits = p.rayTestBatch(
+            [[x, y, z - SUPPORT_RAY_INSET] for x, y, z in tops],
+            [[x, y, bottom] for x, y, _ in tops],
+            physicsClientId=c,
+        )
+        under = [
+            (x, y, z, h[3][2])
+            for (x, y, z), h in zip(tops, hits, strict=True)
+            if h[0] >= 0 and h[0] != body
+        ]
+        if not under:
+            return []
+        hits = p.rayTestBatch(
+            [[x, y, floor - SUPPORT_RAY_INSET] for x, y, _, floor in under],
+            [[x, y, z] for x, y, z, _ in under],
+            physicsClientId=c,
+        )
+        # No hit: the ray started inside the body too, which then presses into the surface.
+        return [
+            (x, y)
+            for (x, y, _, floor), h in zip(under, hits, strict=True)
+            if h[0] < 0 or (h[0] == body and h[3][2] - floor <= SUPPORT_GAP)
+        ]
+
+    def settle(self, max_steps: int, watched: list[int], supported: tuple[int, ...] = ()) -> bool:
         """Park the hand and simulate until the watched bodies stay at rest.
 
         At rest: every watched body's linear speed below REST_SPEED and angular speed below
-        REST_SPIN for REST_STEPS consecutive steps. False when not at rest by `max_steps`.
-        `watched` must hold every movable (their cached contacts are cleared first).
+        REST_SPIN for REST_STEPS consecutive steps, and every body of `supported` (the
+        released one) supported: its `support_margin` at least SUPPORT_MARGIN. False when
+        not at rest by `max_steps`. `watched` must hold every movable (their cached contacts
+        are cleared first).
         """
         c = self.client
         self.set_pose(self.hand_body, np.array(PARKED), np.array([0.0, 0.0, 0.0, 1.0]))
         self.clear_contacts(watched)
         calm = 0
         at_rest = False
-        for _ in range(max_steps):
+        unsupported_at: list | None = None  # the poses of the last unsupported verdict
+        self.settled_steps = max_steps
+        for step in range(max_steps):
             p.stepSimulation(physicsClientId=c)
             moving = False
             for body in watched:
@@ -478,8 +615,15 @@ class PhysicsWorld:
                     break
             calm = 0 if moving else calm + 1
             if calm >= REST_STEPS:
-                at_rest = True
-                break
+                poses = [p.getBasePositionAndOrientation(b, physicsClientId=c) for b in supported]
+                # The verdict is a function of the poses: checked again once they move.
+                if unsupported_at is None or not _same_poses(poses, unsupported_at):
+                    if all(self.supported(body) for body in supported):
+                        at_rest = True
+                        self.settled_steps = step + 1
+                        break
+                    unsupported_at = poses
+                calm = 0  # calm but unsupported: simulated on, checked again when calm
         self.invalidate()
         return at_rest
 
@@ -499,6 +643,55 @@ class PhysicsWorld:
                     drift = max(drift, moved)
         self.invalidate()
         return drift
+
+
+def hull_margin(points: list, query) -> float:
+    """Signed distance of a 2D point inside the convex hull of `points` (negative outside;
+    -inf when the points span no area)."""
+    hull = _convex_hull(points)
+    if len(hull) < 3:
+        return -math.inf
+    qx, qy = float(query[0]), float(query[1])
+    margin = math.inf
+    for (ax, ay), (bx, by) in zip(hull, hull[1:] + hull[:1], strict=True):
+        ex, ey = bx - ax, by - ay
+        # The hull runs counter-clockwise: the interior is left of every edge.
+        margin = min(margin, (ex * (qy - ay) - ey * (qx - ax)) / math.hypot(ex, ey))
+    return margin
+
+
+def _convex_hull(points: list) -> list[tuple[float, float]]:
+    """Counter-clockwise convex hull (monotone chain) of 2D points, collinear ones dropped;
+    points closer than HULL_RESOLUTION count as one."""
+    unique = sorted(
+        {(round(float(x) / HULL_RESOLUTION), round(float(y) / HULL_RESOLUTION)) for x, y in points}
+    )
+    pts = [(x * HULL_RESOLUTION, y * HULL_RESOLUTION) for x, y in unique]
+    if len(pts) < 3:
+        return pts
+
+    def turn(o, a, b) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower: list[tuple[float, float]] = []
+    for point in pts:
+        while len(lower) >= 2 and turn(lower[-2], lower[-1], point) <= 0:
+            lower.pop()
+        lower.append(point)
+    upper: list[tuple[float, float]] = []
+    for point in reversed(pts):
+        while len(upper) >= 2 and turn(upper[-2], upper[-1], point) <= 0:
+            upper.pop()
+        upper.append(point)
+    return lower[:-1] + upper[:-1]
+
+
+def _same_poses(poses: list, others: list) -> bool:
+    """Poses (position, quaternion) that differ by less than SAME_POSE in every entry."""
+    return all(
+        max(abs(a - b) for a, b in zip((*pa, *qa), (*pb, *qb), strict=True)) < SAME_POSE
+        for (pa, qa), (pb, qb) in zip(poses, others, strict=True)
+    )
 
 
 def _norm(vector: tuple[float, float, float]) -> float:

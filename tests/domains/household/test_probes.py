@@ -89,12 +89,13 @@ def probe_mid_air(domain) -> list[float | None]:
 
 def test_a_release_in_mid_air_is_stored_at_rest(domain):
     heights = probe_mid_air(domain)
-    # A can dropped 15 cm tips over against the wall and is rejected (not Inside); the
-    # others land upright. Whatever is accepted is stored where it came to rest.
-    assert heights[1] is None and "relation" in domain.last_failure
-    landed = [h for h in heights if h is not None]
-    assert len(landed) == 2
-    assert max(abs(h) for h in landed) <= REST_TOL, heights
+    # Dropped 10 and 20 cm the can lands upright; dropped 15 cm it tips over and lies on
+    # its side (with a can's rolling friction, issue 35; before, it rolled against the wall
+    # and was rejected, not Inside). Whatever is accepted is stored where it came to rest.
+    lying = CAN_SIZE[0] / 2 - CAN_SIZE[2] / 2  # its centre on its side, from upright
+    assert len([h for h in heights if h is not None]) == 3, domain.last_failure
+    assert abs(heights[0]) <= REST_TOL and abs(heights[2]) <= REST_TOL, heights
+    assert abs(heights[1] - lying) <= REST_TOL, heights
 
 
 # ----- the hand cannot pass through a fridge's side ---------------------------------------

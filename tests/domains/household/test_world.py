@@ -266,7 +266,7 @@ def test_pybullet_data_models_are_built_to_their_state_box(domain, type_, model,
     # At rest in the state's pose (the teddy's rest tilt included): a settle keeps it there.
     world.sync(state)
     body = world.body_of[item[0]]
-    assert world.settle(240, [body])
+    assert world.settle(240, [body], supported=(body,))  # supported too (issue 35)
     settled, settled_quat = world.pose(body)
     assert np.linalg.norm(settled - state[item[0]][:3]) < SETTLE_DRIFT
     assert np.allclose(settled_quat, state[item[0]][3:7], atol=SETTLE_DRIFT)

@@ -151,7 +151,25 @@ def test_container_descriptors_pockets_and_the_wall_flush_side():
     cupboard = task.init.objects_of_type(CUPBOARD)[0]
     walls = block(cups, NAV.ground([cupboard]), task.init, "target")
     assert walls["wall_nx"] == pytest.approx(0.0, abs=1e-6)  # its back stands on the wall
-    assert min(walls["wall_px"], walls["wall_py"], walls["wall_ny"]) >= 0.0
+    # Its front faces the room: the free run across it is the room less its depth (w).
+    assert walls["wall_px"] == pytest.approx(geo.ROOM_SIZE - float(task.init[cupboard][2]))
+
+
+@pytest.mark.parametrize(
+    "yaw, want",
+    [
+        (0.0, [6.0, 10.0, 4.0, 4.0]),  # sides at x = 14, 10 and y = 16, 4 in a 20 x 20 room
+        (np.pi / 2, [8.0, 8.0, 6.0, 2.0]),  # local +x faces +y; local +y faces -x
+        (np.pi, [10.0, 6.0, 4.0, 4.0]),
+    ],
+)
+def test_wall_clearances_of_hand_built_rectangles(yaw, want):
+    target = rect(12.0, 10.0, 4.0, 12.0, yaw)
+    np.testing.assert_allclose(feats.wall_clearances(target), want, atol=1e-9)
+
+
+def test_a_side_past_the_wall_has_no_clearance():
+    np.testing.assert_allclose(feats.wall_clearances(rect(19.5, 10.0, 2.0, 2.0, 0.0))[0], 0.0)
 
 
 @pytest.mark.parametrize("name", ["books", "cups", "boxes", "sticks", "blocks"])

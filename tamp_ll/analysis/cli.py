@@ -1,0 +1,95 @@
+"""The analysis tools' bad-input contract: one line `error: <message>` on stderr, exit 2.
+
+As for `python -m tamp_ll.run` (experiments/launch.py), a refused command writes nothing:
+every input and output path is checked before the first file is written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import NoReturn
+
+EXIT_BAD_INPUT = 2
+
+
+class BadInput(ValueError):
+    """A command's input refused before anything is written (one line, exit 2)."""
+
+
+def one_line(message: str) -> str:
+    """A message on one line (argparse's and some exceptions' span several)."""
+    return " ".join(str(message).split())
+
+
+def refuse(message: str) -> NoReturn:
+    """Say `error: <message>` on one stderr line and exit 2."""
+    print(f"error: {one_line(message)}", file=sys.stderr)
+    sys.exit(EXIT_BAD_INPUT)
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line and exit 2 (`--help` unchanged).
+
+    Subparsers are made of the parser's own class, so theirs are one line too.
+    """
+
+    def error(self, message: str) -> NoReturn:
+        """One line instead of argparse's usage plus `prog: error: ...`."""
+        refuse(message)
+
+
+def check_dirs(paths: Sequence[Path]) -> None:
+    """Every path is an existing directory (BadInput naming those that are not)."""
+    missing = [str(p) for p in paths if not p.is_dir()]
+    if missing:
+        raise BadInput(f"no such directory: {', '.join(missing)}")
+
+
+@dataclass(frozen=True)
+class OutDir:
+    """An output directory that passed `check_out_dir`; `create` makes it if it is new."""
+
+    path: Path
+    exists: bool
+
+    def create(self) -> Path:
+        """The directory, made now if it is new (its parent exists: checked)."""
+        if not self.exists:
+            self.path.mkdir(exist_ok=True)
+        return self.path
+
+
+def writable(path: Path) -> bool:
+    """Whether new files can be made in a directory (os.access: mode bits, read-only mounts)."""
+    return os.access(path, os.W_OK | os.X_OK)
+
+
+def check_out_dir(path: Path, files: Sequence[str] = (), flag: str = "--out") -> OutDir:
+    """An existing writable directory, or a new one whose parent is (made only by `create`).
+
+    `files` are the names to be written into it: none may be an existing directory. A missing
+    parent is refused rather than made, so that a mistyped path leaves no tree of folders.
+    """
+    if path.exists():
+        if not path.is_dir():
+            raise BadInput(f"{flag} {path} is a file, not a directory")
+        if not writable(path):
+            raise BadInput(f"{flag} {path} is not writable")
+        taken = [name for name in files if (path / name).is_dir()]
+        if taken:
+            raise BadInput(f"{flag} {path}: {', '.join(taken)} is a directory, not a file")
+        return OutDir(path, exists=True)
+    if path.is_symlink():
+        raise BadInput(f"{flag} {path} is a broken symbolic link")
+    parent = path.absolute().parent
+    if not parent.is_dir():
+        what = "is a file" if parent.exists() else "does not exist"
+        raise BadInput(f"{flag} {path}: its parent {parent} {what}")
+    if not writable(parent):
+        raise BadInput(f"{flag} {path} cannot be created: {parent} is not writable")
+    return OutDir(path, exists=False)
