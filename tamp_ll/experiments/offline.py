@@ -56,7 +56,7 @@ from tamp_ll.learning.demonstrations import (
     PlanProblems,
     planned,
 )
-from tamp_ll.learning.updates import update_bank
+from tamp_ll.learning.updates import apply_updates, fit_jobs, prepare_updates
 from tamp_ll.models.bank import CheckpointError, ModelBank, ModelSpec
 from tamp_ll.models.sampling import apply_sampling_settings
 from tamp_ll.samplers.base import LearnedSampler, required_models
@@ -246,7 +246,13 @@ def train_banks(
     run_dir: Path,
     summary: dict[str, Any],
 ) -> dict[str, ModelBank]:
-    """Collect each domain's data and fit the banks its samplers need (then save them)."""
+    """Collect each domain's data, then fit the banks its samplers need (then save them).
+
+    Every fit of the study (each domain's, and a suite's cross-domain generic models) runs in
+    one pool of `offline.workers` processes, longest first, so no worker idles at the end of
+    one domain's fits while another domain's wait; fits are seeded, so the models are those
+    of fitting each bank by itself, bit for bit.
+    """
     trainer = build_trainer_settings(cfg)
     aux_settings = build_aux_norm_settings(cfg)
     model_cfg, nsrt_cfg = container(cfg.model), container(cfg.nsrt)
@@ -258,6 +264,7 @@ def train_banks(
     if single:
         per_domain = list(dict.fromkeys(per_domain + all_specs))
     banks: dict[str, ModelBank] = {}
+    jobs: dict[str, list[Any]] = {}
     pooled = TransitionDataset()
     controllers_all: dict[str, Any] = {}
     train_info: dict[str, Any] = {}
@@ -272,7 +279,7 @@ def train_banks(
         norms, norm_path, hit = load_or_estimate(
             domain, seed, cfg.aux_norm.cache_dir, aux_settings, config_key(domain, node)
         )
-        bank = ModelBank(
+        banks[name] = ModelBank(
             model_cfg,
             nsrt_cfg,
             {k: v.tolist() for k, v in norms.items()},
@@ -283,31 +290,39 @@ def train_banks(
                 **stats,
             },
         )
-        t1 = time.perf_counter()
-        updates = _fit_bank(cfg, bank, data, per_domain, controllers, trainer)
-        banks[name] = bank
+        jobs[name] = prepare_updates(
+            banks[name], data, None, per_domain, controllers, positives="success"
+        )
         train_info[name] = {
             **stats,
             "records": data.counts(),
-            "models": {u.model: u.new_records for u in updates},
             "collect_s": collect_s,
-            "fit_s": time.perf_counter() - t1,
             "aux_norm_cache": {"path": str(norm_path), "hit": hit},
         }
-        log.info(
-            "%s: collected %s in %.0f s; fitted %d models in %.0f s",
-            name,
-            stats,
-            collect_s,
-            len(updates),
-            train_info[name]["fit_s"],
+        log.info("%s: collected %s in %.0f s", name, stats, collect_s)
+    if not single:
+        banks[CROSS_DOMAIN] = _cross_domain_bank(cfg, seed)
+        generic = [s for s in all_specs if s.pooling == "generic"]
+        jobs[CROSS_DOMAIN] = prepare_updates(
+            banks[CROSS_DOMAIN], pooled, None, generic, controllers_all, positives="success"
         )
+    t1 = time.perf_counter()
+    every_job = [job for name in jobs for job in jobs[name]]
+    fitted = iter(fit_jobs(every_job, trainer, int(cfg.offline.workers)))
+    for name, bank_jobs in jobs.items():
+        updates = apply_updates(banks[name], bank_jobs, [next(fitted) for _ in bank_jobs])
+        train_info.setdefault(name, {}).update(
+            models={u.model: u.new_records for u in updates},
+            fit_s=sum(u.seconds for u in updates),  # its fits' own seconds (the pool shares)
+        )
+        log.info(
+            "%s: fitted %d models (%.0f s of fits)", name, len(updates), train_info[name]["fit_s"]
+        )
+    summary["fit_wall_s"] = time.perf_counter() - t1
     if single:
         banks[CROSS_DOMAIN] = banks[members[0][0]]
     else:
-        banks[CROSS_DOMAIN] = _cross_domain_bank(
-            cfg, members, banks, pooled, all_specs, controllers_all, seed, trainer, train_info
-        )
+        _borrow_typed_models(banks, members, all_specs)
     paths = bank_paths(run_dir, members)
     for name, bank in banks.items():
         if name == CROSS_DOMAIN and single:
@@ -317,22 +332,8 @@ def train_banks(
     return banks
 
 
-def _fit_bank(cfg, bank, data, specs, controllers, trainer):
-    """Offline fits: fresh models on the solved plans, over `offline.workers` processes."""
-    return update_bank(
-        bank,
-        data,
-        None,
-        specs,
-        controllers,
-        positives="success",
-        trainer=trainer,
-        workers=int(cfg.offline.workers),
-    )
-
-
-def _cross_domain_bank(cfg, members, banks, pooled, all_specs, controllers, seed, trainer, info):
-    """Generic models on every domain's data; the typed models borrowed from each domain."""
+def _cross_domain_bank(cfg: DictConfig, seed: int) -> ModelBank:
+    """The empty bank of a suite's generic models on every domain's data."""
     suite = build_domain(cfg)
     norms, _, _ = load_or_estimate(
         suite,
@@ -341,28 +342,28 @@ def _cross_domain_bank(cfg, members, banks, pooled, all_specs, controllers, seed
         build_aux_norm_settings(cfg),
         config_key(suite, container(cfg.domain)),
     )
-    bank = ModelBank(
+    return ModelBank(
         container(cfg.model),
         container(cfg.nsrt),
         {k: v.tolist() for k, v in norms.items()},
         seed,
         meta={"domain": CROSS_DOMAIN, "num_train_problems": int(cfg.offline.num_train_problems)},
     )
-    t0 = time.perf_counter()
-    generic = [s for s in all_specs if s.pooling == "generic"]
-    updates = _fit_bank(cfg, bank, pooled, generic, controllers, trainer)
+
+
+def _borrow_typed_models(
+    banks: dict[str, ModelBank], members: list[tuple[str, Any]], all_specs: list[ModelSpec]
+) -> None:
+    """The cross-domain bank serves each domain's typed models (fitted per domain)."""
+    bank = banks[CROSS_DOMAIN]
+    typed = {s.kind for s in all_specs if s.pooling == "specialized"}
     for name, _ in members:
         for kind, key, model in banks[name].models():
-            if kind in {s.kind for s in all_specs if s.pooling == "specialized"}:
+            if kind in typed:
                 bank.put(kind, key, model)
         for key, schema in banks[name].schemas.items():
             for domain in banks[name].domains:
                 bank.register(domain, key, schema)
-    info[CROSS_DOMAIN] = {
-        "models": {u.model: u.new_records for u in updates},
-        "fit_s": time.perf_counter() - t0,
-    }
-    return bank
 
 
 # ----- evaluation ---------------------------------------------------------------------------

@@ -13,6 +13,7 @@ import fcntl
 import hashlib
 import json
 import os
+import subprocess
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -170,7 +171,10 @@ def claim(
             claim_ = RunClaim(path, str(old["run_id"]), True, fd, old)
             # The process that writes here now (the killed one's pid is stale).
             claim_.set_status(
-                "running", pid=os.getpid(), resumed_at=time.strftime("%Y-%m-%dT%H:%M:%S")
+                "running",
+                pid=os.getpid(),
+                resumed_at=time.strftime("%Y-%m-%dT%H:%M:%S"),
+                resumed_code=code_version(),  # the code that continues it (`code`: started it)
             )
             return claim_
         if resume:
@@ -184,6 +188,7 @@ def claim(
             "config": config,
             "pid": os.getpid(),
             "python_hash_seed": os.environ.get("PYTHONHASHSEED"),  # skeletons depend on it
+            "code": code_version(),
             "started": time.strftime("%Y-%m-%dT%H:%M:%S"),
         }
         claim_ = RunClaim(path, record["run_id"], False, fd, record)
@@ -192,6 +197,32 @@ def claim(
     except BaseException:
         os.close(fd)
         raise
+
+
+def code_version() -> dict[str, Any]:
+    """The code a run ran: the package version and, in a git checkout, its commit and
+    whether the tree had uncommitted changes (None outside a checkout: an installed copy)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    package = Path(__file__).resolve().parents[1]
+    try:
+        installed: str | None = version("tamp_ll")
+    except PackageNotFoundError:
+        installed = None
+    commit, dirty = None, None
+    try:
+        git = ["git", "-C", str(package)]
+        top = subprocess.run([*git, "rev-parse", "--show-toplevel"], **_QUIET).stdout.strip()
+        if top and (Path(top) / "tamp_ll").resolve() == package:  # the package's own repo
+            commit = subprocess.run([*git, "rev-parse", "HEAD"], **_QUIET).stdout.strip() or None
+            status = subprocess.run([*git, "status", "--porcelain", "--", "."], **_QUIET)
+            dirty = bool(status.stdout.strip()) if status.returncode == 0 else None
+    except (OSError, subprocess.SubprocessError):
+        pass  # no git: the version alone
+    return {"version": installed, "commit": commit, "dirty": dirty}
+
+
+_QUIET: dict[str, Any] = {"capture_output": True, "text": True, "timeout": 10, "check": False}
 
 
 def never_started(path: Path, ignored: set[str]) -> bool:

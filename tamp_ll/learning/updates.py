@@ -108,6 +108,22 @@ def update_bank(
     `salt` varies the fit seeds between updates of a stream (empty for offline fits);
     `workers` > 1 fits the models in that many processes (the same models: fits are seeded).
     """
+    jobs = prepare_updates(bank, new, old, specs, controllers, strategy, positives, salt)
+    return apply_updates(bank, jobs, fit_jobs(jobs, trainer, workers))
+
+
+def prepare_updates(
+    bank: ModelBank,
+    new: TransitionDataset,
+    old: TransitionDataset | None,
+    specs: Sequence[ModelSpec],
+    controllers: Mapping[str, Controller],
+    strategy: UpdateStrategy = SCRATCH,
+    positives: str = "positive",
+    salt: str = "",
+) -> list[_FitJob]:
+    """The fits `update_bank` runs, prepared here (schemas registered in `bank`), so that the
+    fits of several banks can share one pool of workers (`fit_jobs`, then `apply_updates`)."""
     jobs: list[_FitJob] = []
     for spec in specs:
         for key in keys_with_data(new, spec, positives):
@@ -120,8 +136,15 @@ def update_bank(
             prepare = _prepare_nsrt if spec.family == "nsrt" else _prepare_diffusion
             job = prepare(bank, spec, key, new, old, controller, strategy, positives, salt)
             jobs.append(replace(job, prepare_s=time.perf_counter() - start))
+    return jobs
+
+
+def apply_updates(
+    bank: ModelBank, jobs: Sequence[_FitJob], fitted: Sequence[tuple[nn.Module, int, float]]
+) -> list[ModelUpdate]:
+    """Put the fitted models of `prepare_updates`'s jobs into the bank; their reports."""
     reports = []
-    for job, (model, steps, fit_s) in zip(jobs, fit_jobs(jobs, trainer, workers), strict=True):
+    for job, (model, steps, fit_s) in zip(jobs, fitted, strict=True):
         bank.put(job.kind, job.key, model)
         bank.data_counts[f"{job.kind}:{job.key}"] = job.data_count
         reports.append(replace(job.report, steps=steps, seconds=job.prepare_s + fit_s))

@@ -135,3 +135,7 @@ def test_a_run_pins_the_hash_seed_its_skeletons_depend_on(tmp_path, user_seed, r
     run = json.loads((tmp_path / "run.json").read_text())
     assert run["python_hash_seed"] == recorded
     assert run["pid"] == proc.pid
+    head = subprocess.run(["git", "-C", str(REPO), "rev-parse", "HEAD"], capture_output=True)
+    if head.returncode == 0:  # run.json names the commit the run ran (and if it was dirty)
+        assert run["code"]["commit"] == head.stdout.decode().strip()
+        assert isinstance(run["code"]["dirty"], bool)

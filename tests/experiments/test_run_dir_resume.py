@@ -20,6 +20,9 @@ def test_resume_records_the_new_process_pid(tmp_path):
     assert resumed.resumed and after["run_id"] == record["run_id"]
     assert after["pid"] == os.getpid() and after["status"] == "running"
     assert after["started"] == record["started"] and "resumed_at" in after
+    # the code that started the run stays recorded beside the code that continues it
+    assert after["code"] == record["code"] and set(after["resumed_code"]) == set(record["code"])
+    assert set(record["code"]) == {"version", "commit", "dirty"}
 
 
 def stale_run(path, config, *files: str) -> dict:
