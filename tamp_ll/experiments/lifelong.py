@@ -343,8 +343,9 @@ def check_resume(cfg: DictConfig, run_dir: Path) -> None:
     state_path = folder / STATE_FILE
     metrics = run_dir / "metrics.jsonl"
     store = run_dir / "store"
+    metric_records = complete_records(metrics)  # read once: counted, then checked
     if not state_path.exists():
-        planned = len(complete_records(metrics)) + len(list(store.glob("problem-*.npz")))
+        planned = len(metric_records) + len(list(store.glob("problem-*.npz")))
         if planned or (run_dir / "cycles.jsonl").exists():
             what = state_path if folder.is_dir() else folder
             raise ConfigError(
@@ -360,14 +361,14 @@ def check_resume(cfg: DictConfig, run_dir: Path) -> None:
         (run_dir / PLANS_FILE, state.cumulative_solved, "solved problems"),
     )
     for path, committed, what in logs:
-        have = len(complete_records(path)[:committed])
+        have = len(metric_records if path == metrics else complete_records(path))
         if have < committed:
             raise ConfigError(
                 f"resume=true: {path} holds {have} complete records but {state_path.name} "
                 f"committed {committed} {what}; the run cannot be continued correctly"
             )
     if state.problems_done:
-        last = complete_records(metrics)[state.problems_done - 1]
+        last = metric_records[state.problems_done - 1]
         if last.get("cumulative_samples") != state.cumulative_samples:
             raise ConfigError(
                 f"resume=true: {metrics} disagrees with {state_path.name} on the samples "

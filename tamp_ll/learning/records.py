@@ -32,6 +32,27 @@ class TransitionRecord:
     distance: float = math.nan  # the domain's single geometric label, where it has one
 
 
+def kept_calls(
+    result: PlanResult,
+    include_failures: bool = True,
+    max_other_records: int | None = None,
+    rng: np.random.Generator | None = None,
+) -> tuple[list[int], set[int], set[int]]:
+    """(attempts kept as records, in index order; those of the solved plan; those of the
+    longest partial plan of an unsolved problem): the positives, and the other calls when
+    `include_failures` (a random subset of at most `max_other_records`, drawn with `rng`)."""
+    in_plan = set(result.plan_attempts) if result.solved else set()
+    in_partial = set(result.partial_plan_attempts) if not result.solved else set()
+    positives = in_plan | in_partial
+    others = [i for i in range(len(result.attempts)) if i not in positives]
+    if not include_failures:
+        others = []
+    elif max_other_records is not None and len(others) > max_other_records:
+        chooser = rng if rng is not None else np.random.default_rng(0)
+        others = sorted(chooser.choice(others, size=max_other_records, replace=False).tolist())
+    return sorted(positives | set(others)), in_plan, in_partial
+
+
 def records_from_result(
     domain: Domain,
     task: Task,
@@ -52,16 +73,7 @@ def records_from_result(
     by (state, ground operator): the features are computed once per (state, objects) and
     the aux signals of a group in one `aux_signals_batch` call.
     """
-    in_plan = set(result.plan_attempts) if result.solved else set()
-    in_partial = set(result.partial_plan_attempts) if not result.solved else set()
-    positives = in_plan | in_partial
-    others = [i for i in range(len(result.attempts)) if i not in positives]
-    if not include_failures:
-        others = []
-    elif max_other_records is not None and len(others) > max_other_records:
-        chooser = rng if rng is not None else np.random.default_rng(0)
-        others = sorted(chooser.choice(others, size=max_other_records, replace=False).tolist())
-    keep = sorted(positives | set(others))
+    keep, in_plan, in_partial = kept_calls(result, include_failures, max_other_records, rng)
     name = task.domain or domain.name
     distance_of = getattr(domain, "aux_distance", None)
     attempts = result.attempts

@@ -41,7 +41,8 @@ def test_a_stale_running_run_that_never_started_is_taken_over(tmp_path):
     new.release()
     record = json.loads((tmp_path / RUN_FILE).read_text())
     assert record["status"] == "running" and record["run_id"] == new.run_id
-    assert not new.resumed and new.run_id != old["run_id"] or record["started"] >= old["started"]
+    # a new run's record, not a resume of the old one
+    assert not new.resumed and "resumed_at" not in record and record["started"] >= old["started"]
 
 
 def test_a_stale_running_run_with_results_is_refused_unless_resumed(tmp_path):

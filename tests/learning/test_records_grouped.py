@@ -22,6 +22,7 @@ from tamp_ll.core.keys import generic_key, specialized_key
 from tamp_ll.core.seeding import problem_rngs
 from tamp_ll.learning.records import (
     TransitionRecord,
+    kept_calls,
     pack_records,
     records_from_result,
     unpack_records,
@@ -34,16 +35,8 @@ def old_records_from_result(
     domain, task, result, include_failures=True, max_other_records=None, rng=None, problem=-1
 ):
     """The records of a result as HEAD computed them (row by row) before batching."""
-    in_plan = set(result.plan_attempts) if result.solved else set()
-    in_partial = set(result.partial_plan_attempts) if not result.solved else set()
-    positives = in_plan | in_partial
-    others = [i for i in range(len(result.attempts)) if i not in positives]
-    if not include_failures:
-        others = []
-    elif max_other_records is not None and len(others) > max_other_records:
-        chooser = rng if rng is not None else np.random.default_rng(0)
-        others = sorted(chooser.choice(others, size=max_other_records, replace=False).tolist())
-    keep = sorted(positives | set(others))
+    # Which calls are kept is shared; what is compared is how each record is built.
+    keep, in_plan, in_partial = kept_calls(result, include_failures, max_other_records, rng)
     name = task.domain or domain.name
     distance_of = getattr(domain, "aux_distance", None)
     schemas: dict[str, tuple[str, ...]] = {}
