@@ -8,7 +8,7 @@ export WANDB_MODE ?= offline
 .PHONY: setup run solve test lint format check-install bench calibrate calibrate-household \
 	gallery gallery-household lifelong-small lifelong-small-competence lifelong-small-scene \
 	lifelong-paper lifelong-household lifelong-household-paper-epochs study-small clean \
-	results-collect results-status
+	results-collect results-status results-pages results-check
 
 setup: $(STAMP)
 
@@ -196,6 +196,17 @@ results-collect: setup
 
 results-status: setup
 	$(PY) -m tamp_ll.analysis.results status docs/results/$(STUDY) $(wildcard $(RESULTS_FROM))
+
+# The generated results pages (docs/results/<study>/README.md from page.yaml, the claims index
+# docs/results/README.md and the README's claims block), figures redrawn.
+results-pages: setup
+	$(PY) -m tamp_ll.analysis.pages --figures
+
+# Re-plan a cheap prefix of every committed job at this checkout (tamp_ll/experiments/
+# results_check.py: the first 3 problems of each lifelong stream, and of each offline job's
+# uniform evaluation per domain) and list the jobs whose counts no longer reproduce.
+results-check: setup
+	PYTHONHASHSEED=0 $(PY) -m tamp_ll.experiments.results_check --out docs/results/results_check.md
 
 # Keeps the tracked outputs/.gitkeep (the default run directories' parent).
 clean:

@@ -196,40 +196,53 @@ def plot_methods(curves: dict[str, MethodCurves], path: Path, title: str = "") -
     plt.close(fig)
 
 
+def _matched_budget(curves: MethodCurves, baseline: MethodCurves) -> float | None:
+    """The baseline's seed-mean total spend on the seeds both ran (None if they share none)."""
+    common = [i for i, seed in enumerate(baseline.seeds) if seed in curves.seeds]
+    return float(baseline.samples[common].sum(axis=1).mean()) if common else None
+
+
 def markdown_table(curves: dict[str, MethodCurves]) -> str:
-    """Per method: samples per attempted problem, solved at the baseline's and at the least
-    total spend (the same x for every method), total solved and total samples."""
+    """Per method: samples per attempted problem and its ratio to the baseline's, problems
+    solved at the baseline's total spend, total solved and total samples. The ratio and the
+    spend are the baseline's on the method's own seeds, never on other seeds'."""
     baseline = next((curves[b] for b in BASELINES if b in curves), None)
-    budget = float(baseline.mean_x[-1]) if baseline is not None else None
-    least = min(float(c.mean_x[-1]) for c in curves.values())
-    header = (
-        "solved at the baseline's spend"
-        if budget is None
-        else (f"solved at {baseline.method}'s spend ({budget:,.0f} samples)")
-    )
     name = "baseline" if baseline is None else baseline.method
     lines = [
-        f"| method | seeds | samples / attempted problem | vs {name} | {header} "
-        f"| solved at the least spend ({least:,.0f} samples) | total solved "
+        f"| method | seeds | samples / attempted problem | vs {name} (same seeds) "
+        f"| solved at {name}'s total spend (same seeds) | total solved "
         "| total samples (mean ± s.e.) | gradient steps | training (s) |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for method, c in curves.items():
         totals = c.samples.sum(axis=1)
         per_problem, per_problem_se = mean_se(totals / c.samples.shape[1])
         total, total_se = mean_se(totals)
         solved, solved_se = mean_se(c.solved.sum(axis=1))
-        at = "-" if budget is None else f"{c.solved_at(budget):.1f}"
+        budget = None if baseline is None else _matched_budget(c, baseline)
+        at = "-" if budget is None else f"{c.solved_at(budget):.1f} ({budget:,.0f} samples)"
         matched = None if baseline is None else matched_ratio(c.per_seed, baseline.per_seed)
         ratio = "-" if matched is None else f"{matched:.2f}x"
         steps = f"{np.mean(c.gradient_steps):,.0f}" if c.gradient_steps else "-"
         seconds = f"{np.mean(c.training_s):,.0f}" if c.training_s else "-"
         lines.append(
-            f"| {method} | {len(c.seeds)} | {per_problem:,.0f} ± {per_problem_se:,.0f} | {ratio} "
-            f"| {at} | {c.solved_at(least):.1f} | {solved:.1f} ± {solved_se:.1f} "
+            f"| {method} | {seeds_text(c.seeds)} | {per_problem:,.0f} ± {per_problem_se:,.0f} "
+            f"| {ratio} | {at} | {solved:.1f} ± {solved_se:.1f} "
             f"| {total:,.0f} ± {total_se:,.0f} | {steps} | {seconds} |"
         )
     return "\n".join(lines)
+
+
+def seed_span(seeds: Sequence[int]) -> str:
+    """Seeds as a reader reads them: `0-2`, `0`, `0,3`."""
+    ordered = sorted(seeds)
+    span = ordered == list(range(ordered[0], ordered[-1] + 1)) and len(ordered) > 2
+    return f"{ordered[0]}-{ordered[-1]}" if span else ",".join(map(str, ordered))
+
+
+def seeds_text(seeds: Sequence[int]) -> str:
+    """How a table cell names its seeds: `3 (0-2)`, `1 (0)`, `2 (0,3)`."""
+    return f"{len(seeds)} ({seed_span(seeds)})"
 
 
 def domain_markdown(curves: dict[str, MethodCurves]) -> str:
@@ -358,6 +371,29 @@ def seed_list(text: str) -> tuple[int, ...]:
     return tuple(int(part) for part in parts)
 
 
+def report(
+    dirs: Sequence[Path], seeds: Sequence[int] | None = None
+) -> tuple[str, Discovery, dict[str, MethodCurves]]:
+    """Every table of the lifelong runs under `dirs` (of `seeds`), as markdown, with what was
+    read (ValueError/BadInput on unreadable jobs, mixed configs, runs of different lengths)."""
+    found = discover(dirs, ("lifelong",))
+    curves = read_runs(found, seeds)
+    forgetting = forgetting_rows(found, seeds)
+    if not curves:
+        of = "" if seeds is None else f" of seeds {','.join(map(str, seeds))}"
+        raise BadInput(f"no finished lifelong run{of} under {', '.join(map(str, dirs))}")
+    table = markdown_table(curves)
+    if any(len(set(d for run in c.domains for d in run)) > 1 for c in curves.values()):
+        table += "\n\nPer domain:\n\n" + domain_markdown(curves)
+        by_cycle = cycle_markdown(curves)
+        if by_cycle:
+            table += "\n\nBy cycle of each domain's block:\n\n" + by_cycle
+    if forgetting:
+        table += "\n\nForgetting (`lifelong.forgetting_eval=true` runs):\n\n"
+        table += forgetting_markdown(forgetting)
+    return table, found, curves
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     """Write lifelong.png and lifelong.md into the first directory (or --out)."""
     parser = OneLineParser(description=__doc__.splitlines()[0])
@@ -369,29 +405,14 @@ def main(argv: Sequence[str] | None = None) -> None:
         "--seeds", type=seed_list, default=None, help="comma-separated seeds to keep (default: all)"
     )
     args = parser.parse_args(argv)
-    seeds = args.seeds
     try:
         check_dirs(args.dirs)
         out = check_out_dir(args.out or args.dirs[0], ("lifelong.png", "lifelong.md"))
-        found = discover(args.dirs, ("lifelong",))
-        curves = read_runs(found, seeds)
-        forgetting = forgetting_rows(found, seeds)
+        table, found, curves = report(args.dirs, args.seeds)
     except ValueError as exc:  # unreadable jobs, mixed configs, runs of different lengths
         refuse(str(exc))
-    if not curves:
-        of = "" if seeds is None else f" of seeds {','.join(map(str, seeds))}"
-        refuse(f"no finished lifelong run{of} under {', '.join(map(str, args.dirs))}")
     if found.note():
         print(found.note(), file=sys.stderr)
-    table = markdown_table(curves)
-    if any(len(set(d for run in c.domains for d in run)) > 1 for c in curves.values()):
-        table += "\n\nPer domain:\n\n" + domain_markdown(curves)
-        by_cycle = cycle_markdown(curves)
-        if by_cycle:
-            table += "\n\nBy cycle of each domain's block:\n\n" + by_cycle
-    if forgetting:
-        table += "\n\nForgetting (`lifelong.forgetting_eval=true` runs):\n\n"
-        table += forgetting_markdown(forgetting)
     folder = out.create()  # only now: every input was read
     plot_methods(curves, folder / "lifelong.png")
     (folder / "lifelong.md").write_text(table + "\n")

@@ -116,7 +116,7 @@ def read_study(source: Path | Sequence[Path] | Discovery) -> dict[str, dict[int,
         if summary["experiment"] != "offline":
             continue  # a Discovery of other experiments too
         k, domains = int(summary["num_train_problems"]), sampler_domains(r)
-        row = r.name + features_suffix(r.job.features_group)
+        row = r.name + features_suffix(r.job.features_group) + r.job.data_suffix
         samples = [d["mean_samples_per_attempted"] for d in domains.values()]
         solved = [100.0 * d["solve_rate"] for d in domains.values()]
         per_solved = [d["mean_samples_per_solved"] for d in domains.values()]
@@ -313,6 +313,19 @@ def plot(table: dict[str, dict[int, Cell]], path: Path) -> None:
     plt.close(fig)
 
 
+def report(dirs: Sequence[Path]) -> tuple[str, Discovery, dict[str, dict[int, Cell]]]:
+    """Every table of the offline jobs under `dirs`, as markdown, with what was read
+    (ValueError/BadInput on unreadable jobs, mixed configs under one sampler and K)."""
+    found = discover(dirs, ("offline",))
+    table = read_study(found)
+    if not table:
+        raise BadInput(f"no finished offline run under {', '.join(map(str, dirs))}")
+    text = "\n\n".join(
+        (markdown(table), ratio_markdown(table), domain_markdown(table), failure_markdown(table))
+    )
+    return text, found, table
+
+
 def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     """Write table.md and samples_vs_K.png into the first directory (or --out)."""
     parser = OneLineParser(description=__doc__.splitlines()[0])
@@ -324,17 +337,11 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     try:
         check_dirs(args.dirs)
         out = check_out_dir(args.out or args.dirs[0], ("table.md", "samples_vs_K.png"))
-        found = discover(args.dirs, ("offline",))
-        table = read_study(found)
+        text, found, table = report(args.dirs)
     except ValueError as exc:  # unreadable jobs, mixed configs under one sampler and K
         refuse(str(exc))
-    if not table:
-        refuse(f"no finished offline run under {', '.join(map(str, args.dirs))}")
     if found.note():
         print(found.note(), file=sys.stderr)
-    text = "\n\n".join(
-        (markdown(table), ratio_markdown(table), domain_markdown(table), failure_markdown(table))
-    )
     folder = out.create()  # only now: every input was read
     (folder / "table.md").write_text(text + "\n")
     plot(table, folder / "samples_vs_K.png")

@@ -16,8 +16,11 @@ A job is its resolved config (run.json's) without the keys that say how or where
 (`EXECUTION_KEYS`); that config, seed included, hashed, is the job hash. A *label* is what a
 table row groups: a lifelong method, or one sampler of an offline job at its K. Under one
 label every job must have the same config but for the seed (an offline job's list of
-evaluated samplers aside), and each seed counts once: a second result for a label and seed
-is a duplicate and is skipped (the first root given wins).
+evaluated samplers aside), and each seed counts once. A second result for a label and seed is
+skipped only when it is the same job: the same `identity` (the config without the keys that
+say only where it ran, `LOCATION_KEYS`; the Python hash seed; the code's commit and
+dirtiness) and the same summary counts. Any other second result is refused, naming the keys
+that differ, so no order of the roots changes a table.
 """
 
 from __future__ import annotations
@@ -42,10 +45,19 @@ from tamp_ll.core.io import json_lines
 
 EXPERIMENTS = ("lifelong", "offline")
 # What a job's folder keeps: its identity and status, and what the aggregators read.
-SMALL_FILES = ("run.json", "summary.json", "cycles.jsonl", "forgetting.jsonl")
+# plans.jsonl (gzipped: about a tenth of its size) and a lifelong run's domains.json let
+# `experiment=verify` re-execute a collected job's plans.
+SMALL_FILES = (
+    "run.json",
+    "summary.json",
+    "cycles.jsonl",
+    "forgetting.jsonl",
+    "plans.jsonl",
+    "domains.json",
+)
 SMALL_PATTERNS = ("metrics*.jsonl",)
 GZIP_ABOVE_BYTES = 64 * 1024  # larger .jsonl files are kept as <name>.gz (paper-length metrics)
-LARGE_FOLDER_BYTES = 1024 * 1024
+LARGE_FOLDER_BYTES = 4 * 1024 * 1024  # a household job's gzipped plans are ~0.7 MiB
 PARTIAL_PREFIX = ".partial-"  # a folder being collected (never read as a job)
 PLAN_FILE = "expected.yaml"
 # Keys that say how or where a job ran, not what it computed. run.json's own `config_hash`
@@ -64,6 +76,23 @@ EXECUTION_KEYS = (
     "offline.workers",
     "offline.cache_demonstrations",
 )
+# The execution keys that cannot change a job's numbers (where files go, how many processes
+# plan or fit: every problem and every fit is seeded on its own), so a job run twice differing
+# only in these is the same job. torch_threads and trainer stay out of this list: thread
+# counts change float reduction order, and the two loops are two code paths.
+LOCATION_KEYS = (
+    "resume",
+    "progress",
+    "hydra",
+    "logger",
+    "render_plans",
+    "aux_norm.cache_dir",
+    "lifelong.workers",
+    "offline.workers",
+    "offline.cache_demonstrations",
+)
+# Summary keys that hold a job's counts: two copies of one job must agree on them.
+COUNT_KEYS = ("total_samples", "num_solved", "num_problems", "samplers")
 # Settings added after results were committed, with the value that computes what jobs from
 # before them computed: a job at that value and a job without the key share a label.
 ADDED_SETTINGS: dict[str, Any] = {
@@ -71,7 +100,10 @@ ADDED_SETTINGS: dict[str, Any] = {
 }
 # Keys free to differ under one label (besides the seed): which samplers an offline job
 # evaluated does not change one sampler's result at its K.
-LABEL_FREE_KEYS = {"offline": ("offline.eval_samplers",)}
+# An offline job's bank source is per trial (like its seed): a stream run or a bank of that seed.
+LABEL_FREE_KEYS = {
+    "offline": ("offline.eval_samplers", "offline.train_from", "offline.bank_checkpoint")
+}
 
 
 class MixedConfigsError(ValueError):
@@ -140,6 +172,19 @@ class Job:
     path: Path
     summary: dict[str, Any]
     config: dict[str, Any] | None  # None: a folder without run.json (hand-made)
+    run: dict[str, Any] | None = None  # the whole run.json
+
+    def identity(self) -> dict[str, Any]:
+        """What makes two copies the same job: its config (but where it ran), the Python
+        hash seed, the code's commit and dirtiness, and its summary counts."""
+        run = self.run or {}
+        code = run.get("code") if isinstance(run.get("code"), dict) else {}
+        return {
+            "config": None if self.config is None else _without(self.config, LOCATION_KEYS),
+            "python_hash_seed": run.get("python_hash_seed"),
+            "code": {k: code.get(k) for k in ("commit", "dirty")},
+            "summary": {k: self.summary.get(k) for k in COUNT_KEYS},
+        }
 
     @property
     def experiment(self) -> str:
@@ -175,13 +220,23 @@ class Job:
         from before the group existed)."""
         return features_label((self.config or {}).get("features") or DEFAULT_FEATURES)
 
+    @property
+    def data_suffix(self) -> str:
+        """What an offline label gains when its bank did not come from K uniform-solved
+        problems: ` [stream data]` (`offline.train_from`), ` [given bank]`
+        (`offline.bank_checkpoint`)."""
+        offline = (self.config or {}).get("offline") or {}
+        if offline.get("train_from"):
+            return " [stream data]"
+        return " [given bank]" if offline.get("bank_checkpoint") else ""
+
     def results(self) -> list[Result]:
         """The labels this job fills: its method, or each evaluated sampler at its K."""
         if self.experiment == "lifelong":
             method = str(self.summary["method"])
             return [Result(method, method, self.seed, self)]
         k = int(self.summary["num_train_problems"])
-        suffix = features_suffix(self.features_group)
+        suffix = features_suffix(self.features_group) + self.data_suffix
         return [
             Result(f"{name}{suffix} K={k}", name, self.seed, self)
             for name in self.summary["samplers"]
@@ -265,12 +320,13 @@ def discover(roots: Path | Sequence[Path], experiments: Sequence[str] = EXPERIME
                 unfinished.append((folder, "interrupted"))
                 continue
             _check_summary(folder / "summary.json", summary)
-            job = Job(folder, summary, config)
+            job = Job(folder, summary, config, run)
             used = False
             for result in job.results():
                 _check_same_config(reference, result)
                 key = (result.label, result.seed)
                 if key in kept:
+                    _check_same_job(kept[key], result)
                     duplicates.append((folder, kept[key].job.path))
                     continue
                 kept[key] = result
@@ -292,6 +348,19 @@ def _check_same_config(reference: dict[str, Result], result: Result) -> None:
     raise MixedConfigsError(
         f"mixed configs under {result.label}: {first.job.path} and {result.job.path} differ "
         f"in {', '.join(changed[:5])}{' ...' if len(changed) > 5 else ''}"
+    )
+
+
+def _check_same_job(kept: Result, result: Result) -> None:
+    """Two results for one label and seed must come from one job (MixedConfigsError naming
+    the keys that differ otherwise): keeping either would make the table depend on order."""
+    differ = config_differences(kept.job.identity(), result.job.identity())
+    if not differ:
+        return
+    raise MixedConfigsError(
+        f"two different jobs for {result.label} seed {result.seed}: {kept.job.path} and "
+        f"{result.job.path} differ in {', '.join(differ[:5])}{' ...' if len(differ) > 5 else ''}"
+        "; keep one of them"
     )
 
 

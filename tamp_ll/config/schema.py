@@ -57,6 +57,9 @@ class OfflineConfig:
     include_failures: bool = True  # keep failed samples (the NSRT classifier's negatives)
     max_other_records: int | None = None  # per problem, kept non-plan samples (null: all)
     bank_checkpoint: str | None = None  # evaluate an existing bank.pt instead of fitting
+    # A finished lifelong run's dir: fit on each domain's records of its store (all of that
+    # domain's problems) instead of collecting uniform demonstrations (learning/stream_data.py)
+    train_from: str | None = None
     workers: int = 1  # processes collecting, fitting the models and planning the evaluation
     cache_demonstrations: bool = True  # reuse collected data from outputs/cache
 

@@ -56,6 +56,12 @@ from tamp_ll.learning.demonstrations import (
     PlanProblems,
     planned,
 )
+from tamp_ll.learning.stream_data import (
+    StreamDataError,
+    stream_problems,
+    stream_run,
+    stream_training_data,
+)
 from tamp_ll.learning.updates import apply_updates, fit_jobs, prepare_updates
 from tamp_ll.models.bank import CheckpointError, ModelBank, ModelSpec
 from tamp_ll.models.sampling import apply_sampling_settings
@@ -119,6 +125,8 @@ def validate(cfg: DictConfig) -> None:
     check_task_generation(domain)
     for entry in eval_entries(cfg):
         build_sampler(sampler_node(entry), domain)
+    if off.get("train_from"):
+        check_train_from(cfg, domain)
     if off.bank_checkpoint:
         members = members_of(cfg, domain)
         banks = load_banks(Path(str(off.bank_checkpoint)), members, container(cfg.model))
@@ -127,6 +135,35 @@ def validate(cfg: DictConfig) -> None:
                 banks[name].check_compatible(build_domain(node))
             except CheckpointError as exc:
                 raise ConfigError(f"bad offline.bank_checkpoint: {exc}") from exc
+
+
+def check_train_from(cfg: DictConfig, domain: Domain) -> None:
+    """`offline.train_from`: a finished lifelong run with its store, under this run's feature
+    group, that planned every domain of the study (ConfigError naming what is wrong)."""
+    off = cfg.offline
+    if off.bank_checkpoint:
+        raise ConfigError("offline.train_from and offline.bank_checkpoint exclude each other")
+    run_dir = Path(str(off.train_from))
+    try:
+        record = stream_run(run_dir)
+        planned = {p["domain"] for p in stream_problems(run_dir)}
+    except StreamDataError as exc:
+        raise ConfigError(f"bad offline.train_from: {exc}") from exc
+    theirs = features_name(record["config"].get("features"))
+    ours = features_name(container(cfg.features) if cfg.get("features") else None)
+    if theirs != ours:
+        raise ConfigError(
+            f"bad offline.train_from: {run_dir} ran under features={theirs}, this run under "
+            f"features={ours} (its records' features would not match the samplers')"
+        )
+    missing = [name for name, _ in members_of(cfg, domain) if name not in planned]
+    if missing:
+        raise ConfigError(f"bad offline.train_from: {run_dir} planned no {', '.join(missing)}")
+
+
+def features_name(node: Any) -> str:
+    """A `features` node's group name (`operator` where absent)."""
+    return str((node or {}).get("name", "operator")) if isinstance(node, dict) else str(node)
 
 
 # ----- banks --------------------------------------------------------------------------------
@@ -271,7 +308,10 @@ def train_banks(
     for name, node in members:
         domain = build_domain(node)
         t0 = time.perf_counter()
-        data, stats = collect(cfg, name, node, seed)
+        if cfg.offline.get("train_from"):
+            data, stats = stream_training_data(Path(str(cfg.offline.train_from)), name)
+        else:
+            data, stats = collect(cfg, name, node, seed)
         collect_s = time.perf_counter() - t0
         pooled.extend(data)
         controllers = {controller_key(domain, c): c for c in domain.controllers}
@@ -394,6 +434,7 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
         "domains": [m for m, _ in members],
         "planner": planner_config.__dict__,
         "num_train_problems": int(off.num_train_problems),
+        **({"train_from": str(off.train_from)} if off.get("train_from") else {}),
         "samplers": {},
         **ctx.identity,
     }
@@ -403,7 +444,9 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
         if off.bank_checkpoint:
             banks = load_banks(Path(str(off.bank_checkpoint)), members, container(cfg.model))
             summary["bank_checkpoint"] = str(off.bank_checkpoint)
-            summary["num_train_problems"] = banks[members[0][0]].meta.get("num_train_problems")
+            # A lifelong run's bank records no K: the configured one labels the results.
+            meta_k = banks[members[0][0]].meta.get("num_train_problems")
+            summary["num_train_problems"] = int(meta_k or off.num_train_problems)
         else:
             banks = train_banks(cfg, members, samplers, seed, ctx.run_dir, summary)
         phase = "evaluating"

@@ -24,6 +24,7 @@ VerifyConfig (config/schema.py).
 
 from __future__ import annotations
 
+import gzip
 import json
 import logging
 from pathlib import Path
@@ -211,14 +212,18 @@ def plan_line_problem(entry: Any) -> str | None:
 def read_plans(run_dir: Path) -> list[dict[str, Any]]:
     """The stored plans of a run (ConfigError when it stored none, or a line is not a plan)."""
     path = run_dir / PLANS_FILE
+    packed = run_dir / f"{PLANS_FILE}.gz"  # a job folder collected under docs/results
+    if not path.exists() and packed.exists():
+        path = packed
     if not path.exists():
         raise ConfigError(
             f"verify.run_dir {run_dir} has no {PLANS_FILE} (experiment=solve and "
             "experiment=lifelong write it; runs from before they did store no plans)"
         )
     try:
-        text = path.read_text()
-    except (OSError, UnicodeDecodeError) as exc:
+        data = path.read_bytes()
+        text = (gzip.decompress(data) if path is packed else data).decode()
+    except (OSError, EOFError, UnicodeDecodeError) as exc:
         raise ConfigError(f"cannot read {path}: {getattr(exc, 'strerror', None) or exc}") from exc
     try:
         lines = json_lines(text, path)

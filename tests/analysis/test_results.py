@@ -114,12 +114,15 @@ def test_a_collected_lifelong_study_aggregates_like_its_multirun(tmp_path, capsy
     from_multirun = out_of(lifelong.main, multirun, out=tmp_path / "a", name="lifelong.md")
     from_study = out_of(lifelong.main, study, out=tmp_path / "b", name="lifelong.md")
     assert from_study == from_multirun
-    # mixture+replay's mean curve: (100, 1), (150, 1.5); at finetune's 140 samples: 1.4 solved
-    # (vs uniform's 150: 0.50x; each job's cycles.jsonl: 5 gradient steps, no fit seconds)
+    # mixture+replay's mean curve: (100, 1), (150, 1.5), at uniform's 2-seed spend of 300:
+    # 1.5 solved (vs uniform's 150: 0.50x; each job's cycles.jsonl: 5 steps, no fit seconds)
     assert (
-        "| mixture+replay | 2 | 75 ± 25 | 0.50x | 1.5 | 1.4 | 1.5 ± 0.5 | 150 ± 50 | 5 | 0 |"
-        in from_study
+        "| mixture+replay | 2 (0,1) | 75 ± 25 | 0.50x | 1.5 (300 samples) | 1.5 ± 0.5 "
+        "| 150 ± 50 | 5 | 0 |" in from_study
     )
+    # finetune ran seed 0 only: its ratio and budget are uniform's seed 0 (200 samples), not
+    # the 2-seed mean (300)
+    assert "| mixture+finetune | 1 (0) | 70 ± 0 | 0.70x | 2.0 (200 samples) |" in from_study
     assert "| mixture+finetune | 1 | 100 ± 0 | 150 ± 0 | +50% ± 0% | +50% |" in from_study
 
 
@@ -190,6 +193,51 @@ def test_mixed_configs_under_one_label_are_refused_with_one_line(tmp_path, capsy
         assert err.rstrip().endswith("differ in model.replay_epochs")
     assert not (tmp_path / "study").exists()  # nothing written
     assert not (multirun / "lifelong.md").exists()
+
+
+@pytest.mark.parametrize(
+    "change, key",
+    [
+        ("hash_seed", "python_hash_seed"),
+        ("commit", "code.commit"),
+        ("torch_threads", "config.torch_threads"),
+        ("counts", "summary.total_samples"),
+    ],
+)
+def test_two_different_jobs_for_one_label_and_seed_are_refused_in_either_order(
+    tmp_path, capsys, change, key
+):
+    a = lifelong_job(tmp_path / "a" / "0", "uniform", 0, [100, 100], [1, 0])
+    b = lifelong_job(tmp_path / "b" / "0", "uniform", 0, [100, 100], [1, 0],
+                     **({"torch_threads": 2} if change == "torch_threads" else {}))  # fmt: skip
+    for folder, hash_seed, commit in ((a, "0", "abc"), (b, "0", "abc")):
+        run = json.loads((folder / "run.json").read_text())
+        run["python_hash_seed"] = "1" if change == "hash_seed" and folder == b else hash_seed
+        run["code"] = {"commit": "def" if change == "commit" and folder == b else commit,
+                       "dirty": False, "version": "0"}  # fmt: skip
+        (folder / "run.json").write_text(json.dumps(run))
+        summary = json.loads((folder / "summary.json").read_text())
+        summary["total_samples"] = 201 if change == "counts" and folder == b else 200
+        (folder / "summary.json").write_text(json.dumps(summary))
+    for roots in ((tmp_path / "a", tmp_path / "b"), (tmp_path / "b", tmp_path / "a")):
+        with pytest.raises(SystemExit) as exit_:
+            lifelong.main([str(r) for r in roots])
+        assert exit_.value.code == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1
+        assert err.startswith("error: two different jobs for uniform seed 0")
+        assert f"differ in {key}; keep one of them" in err
+    assert not (tmp_path / "a" / "lifelong.md").exists()
+
+
+def test_the_same_job_seen_twice_counts_once_whatever_the_order(tmp_path):
+    a = lifelong_job(tmp_path / "a" / "0", "uniform", 0, [100, 100], [1, 0])
+    lifelong_job(tmp_path / "b" / "0", "uniform", 0, [100, 100], [1, 0],
+                 **{"lifelong.workers": 2, "progress": True})  # fmt: skip
+    forward = results.discover([tmp_path / "a", tmp_path / "b"], ("lifelong",))
+    backward = results.discover([tmp_path / "b", tmp_path / "a"], ("lifelong",))
+    assert len(forward.results) == len(backward.results) == 1
+    assert forward.results[0].job.path == a and len(backward.duplicates) == 1
 
 
 def test_a_setting_added_later_at_its_old_behaviour_shares_the_label(tmp_path):
@@ -372,7 +420,7 @@ def test_the_lifelong_table_gives_the_ratio_to_uniform_and_the_training_work(tmp
     assert curves["mixture+replay"].training_s == (3.5, 0.0)
     row = next(r for r in lifelong.markdown_table(curves).splitlines() if "mixture+replay" in r)
     # mixture+replay 75 per problem against uniform's 150
-    assert row.startswith("| mixture+replay | 2 | 75 ± 25 | 0.50x |")
+    assert row.startswith("| mixture+replay | 2 (0,1) | 75 ± 25 | 0.50x |")
     assert row.endswith("| 8 | 2 |")  # mean steps (12 + 5) / 2 = 8.5 -> "8"; seconds 1.75
 
 

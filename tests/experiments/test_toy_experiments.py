@@ -357,3 +357,67 @@ def test_solve_names_its_outputs_and_logs_csv_rows_with_their_domain(tmp_path):
     assert [r["domain"] for r in rows] == ["toy_wide"] * 3
     assert [int(r["num_samples"]) for r in rows] == [r["num_samples"] for r in records]
     assert [r["index"] for r in rows] == ["0", "1", "2"] and rows[0]["solved"] in ("0", "1")
+
+
+def test_an_offline_bank_fits_on_a_lifelong_run_s_own_store(tmp_path, capsys):
+    from tamp_ll.learning.dataset import TransitionDataset
+
+    stream = tmp_path / "lifelong"
+    run_in_process(
+        tmp_path,
+        "experiment=lifelong",
+        "sampler=mixture",
+        "lifelong.domains=[toy,toy_wide]",
+        "lifelong.domain_order=fixed",
+        "lifelong.problems_per_domain=4",
+        "lifelong.update_every=2",
+        f"hydra.run.dir={stream}",
+    )
+    toy = [r for r in jsonl(stream / "metrics.jsonl") if r["domain"] == "toy"]
+    stored = TransitionDataset()
+    for r in toy:
+        stored.extend(TransitionDataset.load(stream / "store" / f"problem-{r['index']:06d}.npz"))
+    out = tmp_path / "offline"
+    run_in_process(
+        tmp_path,
+        "experiment=offline",
+        "domain=toy",
+        "offline.eval_samplers=[specialized,mixture]",
+        "offline.num_eval_problems=2",
+        f"offline.train_from={stream}",
+        f"hydra.run.dir={out}",
+    )
+    summary = json.loads((out / "summary.json").read_text())
+    train = summary["train"]["toy"]
+    assert summary["train_from"] == str(stream)
+    assert train["num_attempted"] == 4 and train["num_solved"] == sum(r["solved"] for r in toy)
+    assert train["records"] == stored.counts()  # the store's toy records, nothing collected
+    assert not (tmp_path / "cache" / "demonstrations").exists()
+    found = offline_study.read_study(out)
+    assert set(found) == {"specialized [stream data]", "mixture [stream data]"}
+
+
+@pytest.mark.parametrize(
+    "value, message",
+    [
+        ("{missing}", "has no run.json: not a tamp_ll run directory"),
+        ("{offline}", "is not an experiment=lifelong run"),
+    ],
+)
+def test_offline_train_from_refuses_what_is_not_a_finished_stream(
+    offline, tmp_path, value, message
+):
+    import subprocess
+
+    run_dir, _ = offline
+    path = value.format(missing=tmp_path / "nothing", offline=run_dir)
+    proc = subprocess.run(
+        [sys.executable, "-m", "tamp_ll.run", toy_search_path(tmp_path / "conf"), *TINY,
+         "experiment=offline", "domain=toy", f"offline.train_from={path}",
+         f"hydra.run.dir={tmp_path / 'out'}"],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1 and message in proc.stderr
+    assert "bad offline.train_from" in proc.stderr
+    assert not (tmp_path / "out").exists()

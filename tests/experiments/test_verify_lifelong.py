@@ -106,6 +106,20 @@ def test_verify_replays_every_plan_in_its_own_domain(stream, tmp_path):
     assert f"| toy_wide | {counts['toy_wide']} | 100% | 0.00 |" in table
 
 
+def test_a_collected_job_folder_verifies_like_its_run(stream, tmp_path, monkeypatch):
+    # The results store keeps plans.jsonl gzipped (when large) and domains.json beside it.
+    from tamp_ll.analysis import results
+
+    (job,) = results.discover(stream).jobs
+    monkeypatch.setattr(results, "GZIP_ABOVE_BYTES", 0)  # gzip every .jsonl, as for a long run
+    folder = results.copy_job(job, tmp_path)
+    assert (folder / "plans.jsonl.gz").exists() and (folder / "domains.json").exists()
+    assert not (folder / "plans.jsonl").exists()
+    direct = verify_in_process(stream, tmp_path / "direct")
+    collected = verify_in_process(folder, tmp_path / "collected")
+    assert collected["plans"] == direct["plans"] and collected["domains"] == direct["domains"]
+
+
 def test_verify_reports_a_tampered_plan_and_a_tampered_task(stream, tmp_path):
     run_dir = tmp_path / "tampered"
     shutil.copytree(stream, run_dir)

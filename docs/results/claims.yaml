@@ -1,0 +1,71 @@
+# The paper's six claims, here: each claim's status is a judgement on its evidence rows, and
+# every number of those rows is computed by `python -m tamp_ll.analysis.pages` from the
+# committed job folders of the study it names.
+claims:
+  - claim: Offline, learned diffusion samplers beat uniform, and the mixtures are the best of them (the paper's Fig. `3`)
+    status: Partly
+    why: >
+      Every learned diffusion sampler beats uniform at every K; the NSRT baseline does not.
+      The mixtures are the cheapest at the paper's test-set size, but within one s.e. of
+      generic and specialized at the largest K, and the mixture is worse than its best
+      component on some domains (see the study page's per-domain table).
+    evidence:
+      - {kind: offline_ratio, study: study_small_eval50, sampler: mixture, k: 50}
+      - {kind: offline_ratio, study: study_small_eval50, sampler: cd_mixture, k: 50}
+      - {kind: offline_ratio, study: study_small_eval50, sampler: generic, k: 50}
+      - {kind: offline_ratio, study: study_small_eval50, sampler: mixture, k: 500}
+      - {kind: offline_ratio, study: study_small_eval50, sampler: cd_mixture, k: 500}
+      - {kind: offline_ratio, study: study_small_eval50, sampler: generic, k: 500}
+      - {kind: offline_ratio, study: study_small_eval50, sampler: specialized, k: 500}
+      - {kind: offline_ratio, study: study_small_eval50, sampler: nsrt, k: 50}
+      - {kind: offline_ratio, study: study_small_eval50, sampler: nsrt, k: 500}
+  - claim: Sharing data across domains helps when data are few (cd_mixture best at the smallest K)
+    status: Mixed
+    why: >
+      Pooled data make the mixture a little cheaper at the smallest K but hurt the generic
+      model; under `features=scene` pooling helps at both K (one trial, see `study_small_scene`).
+    evidence:
+      - {kind: offline_ratio, study: study_small_eval50, sampler: cd_mixture, k: 50}
+      - {kind: offline_ratio, study: study_small_eval50, sampler: mixture, k: 50}
+      - {kind: offline_ratio, study: study_small_eval50, sampler: cd_generic, k: 50}
+      - {kind: offline_ratio, study: study_small_eval50, sampler: generic, k: 50}
+  - claim: Lifelong (planar), the mixture is the only method that beats uniform
+    status: Does not hold as stated
+    why: >
+      Mixture + replay is the cheapest, but retrain, specialized + replay and finetune beat
+      uniform too; generic + replay and NSRT + replay do not. At the paper's full protocol
+      the stream gains far less than the same amount of data gives offline.
+    evidence:
+      - {kind: lifelong_ratio, study: lifelong_small, method: mixture+replay}
+      - {kind: lifelong_ratio, study: lifelong_small, method: mixture+retrain}
+      - {kind: lifelong_ratio, study: lifelong_small, method: specialized+replay}
+      - {kind: lifelong_ratio, study: lifelong_small, method: mixture+finetune}
+      - {kind: lifelong_ratio, study: lifelong_small, method: generic+replay}
+      - {kind: lifelong_ratio, study: lifelong_small, method: nsrt+replay}
+      - {kind: lifelong_ratio, study: lifelong_paper, method: mixture+replay}
+  - claim: Finetuning forgets and does worse
+    status: Does worse; forgetting not yet measured against a control
+    why: >
+      Finetune spends more than replay over the stream. Only the finetune runs have the
+      forgetting evaluation, so the rise on old domains has no replay or retrain control yet.
+    evidence:
+      - {kind: forgetting, study: lifelong_small, method: mixture+finetune}
+      - {kind: lifelong_ratio, study: lifelong_small, method: mixture+finetune, versus: mixture+replay}
+  - claim: Replay with a tenth of the epochs matches retraining
+    status: Holds
+    why: Replay's spend is within one s.e. of retrain's at a fraction of the gradient steps (see the study page).
+    evidence:
+      - {kind: lifelong_ratio, study: lifelong_small, method: mixture+replay, versus: mixture+retrain}
+  - claim: Household (the paper's BEHAVIOR), the lifelong learner improves on its hand-crafted samplers
+    status: Holds, on two seeds
+    why: >
+      The geometric mixture with replay solves more than the hand-crafted samplers at fewer
+      samples, at the paper's epochs and at the short ones; the best household variant is the
+      best of several tried on the same two seeds. These runs predate the rest rule of the
+      household physics (`docs/household.md`, "At rest") and have not been rerun since.
+    evidence:
+      - {kind: lifelong_solved, study: lifelong_household_paper_epochs, method: mixture+replay}
+      - {kind: lifelong_solved, study: lifelong_household_paper_epochs, method: handcrafted}
+      - {kind: lifelong_ratio, study: lifelong_household_paper_epochs, method: mixture+replay, versus: handcrafted}
+      - {kind: lifelong_solved, study: lifelong_household_pinned, method: "mixture@competence_plan+replay [scene]"}
+      - {kind: lifelong_ratio, study: lifelong_household_pinned, method: "mixture@competence_plan+replay [scene]", versus: handcrafted}
