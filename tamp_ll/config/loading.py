@@ -147,7 +147,11 @@ def _typed_value(value: Any, hint: Any, path: str) -> Any:
         if value is None and type(None) in args:
             return None
         kinds = [a for a in args if a is not type(None)]
-        return _typed_value(value, kinds[0], path) if len(kinds) == 1 else value
+        if len(kinds) == 1:
+            return _typed_value(value, kinds[0], path)
+        if int in kinds and isinstance(value, str) and re.fullmatch(r"[+-]?\d+", value.strip()):
+            return int(value)  # a quoted integer where a word is also allowed (`25`, `auto`)
+        return value
     if hint is bool:
         if isinstance(value, bool):
             return value

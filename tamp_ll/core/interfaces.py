@@ -257,6 +257,11 @@ class Sampler(ABC):
         params, source = self.sample(state, ground_op, rng)
         return params, source, 1
 
+    def use_budgets(  # noqa: B027 - optional hook
+        self, max_samples_per_step: int, max_samples_total: int | None
+    ) -> None:
+        """The planner's M and B (None: unbounded), told before each problem's `reset`."""
+
     def reset(self) -> None:  # noqa: B027 - optional hook
         """Forget per-problem caches (called before each problem)."""
 

@@ -1,1 +1,2 @@
-"""Domains: planar pymunk worlds (and later household pybullet scenes)."""
+"""Domains: the planar pymunk worlds (planar/) and the household pybullet scenes (household/),
+their names (registry.py) and the scene features' nearest-objects block (neighbors.py)."""

@@ -270,6 +270,10 @@ class ProbingSampler(CostedSampler):
         self.shadow = CompetenceWeighting()
         self.shadow_rng = np.random.default_rng([seed, 37])
 
+    def use_budgets(self, max_samples_per_step: int, max_samples_total: int | None) -> None:
+        """Forward the planner's budgets to the mixture (its candidate batch size)."""
+        self.mixture.use_budgets(max_samples_per_step, max_samples_total)
+
     def reset(self) -> None:
         """Reset the mixture (its candidate cache), the shadow's problem and the call count."""
         self.mixture.reset()

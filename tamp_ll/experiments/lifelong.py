@@ -66,7 +66,7 @@ from tamp_ll.experiments.verify import DOMAINS_FILE, PLANS_FILE
 from tamp_ll.learning.aux_norm import config_key, load_or_estimate
 from tamp_ll.learning.dataset import ProblemStore, TransitionDataset
 from tamp_ll.learning.strategies import UpdateStrategy
-from tamp_ll.learning.updates import update_bank
+from tamp_ll.learning.updates import ModelUpdate, update_bank
 from tamp_ll.models.bank import NORM_DOMAIN_SEPARATOR, ModelBank
 from tamp_ll.samplers.base import LearnedSampler, required_models
 from tamp_ll.samplers.competence import CompetenceWeighting, EvidenceLedger, outcome_weighting
@@ -81,6 +81,7 @@ STREAM = 3  # the lifelong stream's problem generators: problem_rngs(seed, index
 FORGETTING_STREAM = 1000  # + the domain's position in lifelong.domains: held-out problems
 DOMAIN_ORDERS = ("shuffled", "fixed")
 STATE_FILE = "state.json"
+CURVES_FILE = "fit_curves.jsonl"  # in workspace/: one line per update, {cycle, curves}
 COMPETENCE = "competence"  # StreamState.extra entry: the evidence ledger's state
 FAULT_ENV = "TAMP_LL_FAULT"  # test hook: SIGKILL this process at a named point
 
@@ -246,6 +247,9 @@ class Workspace:
         self.cycles = run_dir / "cycles.jsonl"
         self.forgetting = run_dir / "forgetting.jsonl"
         self.plans = run_dir / PLANS_FILE  # one line per solved stream problem
+        # Every update's whole loss curves, so that a resumed run's logger starts complete
+        # (cycles.jsonl keeps only each curve's first and final epoch).
+        self.curves = self.folder / CURVES_FILE
 
     def load_state(self) -> StreamState:
         """The saved state (a fresh one for a new run)."""
@@ -294,7 +298,13 @@ class Workspace:
         _truncate_jsonl(self.cycles, state.updates_done)
         _truncate_jsonl(self.forgetting, state.forgetting_done)
         _truncate_jsonl(self.plans, state.cumulative_solved)
+        _keep_cycles_below(self.curves, state.updates_done)
         self.drop_old_banks(state.bank_file)
+
+    def committed_curves(self) -> list[dict[str, Any]]:
+        """The fit curves of the committed updates (what the file has of them: a run begun
+        before curves were kept has none of its earlier updates')."""
+        return complete_records(self.curves)
 
 
 def read_state(path: Path) -> StreamState:
@@ -408,6 +418,17 @@ def _truncate_jsonl(path: Path, keep: int) -> None:
     if len(lines) != keep or path.stat().st_size != sum(len(ln) for ln in lines):
         with path.open("w") as f:
             f.writelines(lines[:keep])
+
+
+def _keep_cycles_below(path: Path, cycles: int) -> None:
+    """Keep the complete lines of a per-update log whose `cycle` is below `cycles`."""
+    if not path.exists():
+        return
+    kept = [r for r in complete_records(path) if r.get("cycle", cycles) < cycles]
+    text = "".join(json.dumps(r, sort_keys=True) + "\n" for r in kept)
+    if path.read_text() != text:
+        with atomic_path(path) as tmp:
+            tmp.write_text(text)
 
 
 def _append_jsonl(path: Path, record: dict[str, Any]) -> None:
@@ -540,6 +561,8 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
     logger = build_logger(cfg, ctx.run_dir)
     for record in _read_jsonl(workspace.metrics):  # a resumed run's curves start complete
         logger.log(record, step=record["index"])
+    for update in workspace.committed_curves():
+        log_fit_curves(logger, update["curves"], update["cycle"])
     stream = life.stream
     log.info(
         "lifelong: %d domains x %d problems, update every %d, order %s%s",
@@ -557,11 +580,12 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
                 todo = [i for i in indices if i >= state.problems_done]
                 if todo:
                     _plan_cycle(life, bank, state, data, todo, cycle, logger, ledger)
-                _update(life, bank, state, data, cycle, trainer, ledger)
+                _update(life, bank, state, data, cycle, trainer, logger, ledger)
             if cfg.lifelong.forgetting_eval and indices.stop % stream.problems_per_domain == 0:
                 _forgetting(life, bank, state, stream.block_of(indices.stop - 1), ledger)
         summary = write_outputs(life, state)
         logger.log_summary(summary)
+        logger.log_figure("figures/lifelong", ctx.run_dir / "lifelong.png")
     except KeyboardInterrupt as exc:
         status = "interrupted"
         raise RunInterrupted(
@@ -662,13 +686,15 @@ def _update(
     data: TransitionDataset,
     cycle: int,
     trainer: Any,
+    logger: Any,
     ledger: EvidenceLedger | None = None,
 ) -> None:
-    """Update the models after a cycle; commit the bank, the cycle record and the state."""
+    """Update the models after a cycle; commit the bank, the cycle record and the state, then
+    hand the fits' loss curves to the logger."""
     workspace, stream = run.workspace, run.stream
     indices = stream.cycle_range(cycle)
     started = time.perf_counter()
-    reports = []
+    reports: list[ModelUpdate] = []
     if run.learns:
         new = data.problems_in(indices.start, indices.stop)
         old = data.problems_below(indices.start)
@@ -688,13 +714,15 @@ def _update(
     seconds = time.perf_counter() - started
     bank_file = workspace.save_bank(bank, cycle + 1) if run.learns else None
     fault_point(f"bank-saved:{cycle}")
+    curves = fit_curves(reports)
+    _append_jsonl(workspace.curves, {"cycle": cycle, "curves": curves})
     record = {
         "cycle": cycle,
         "after_problem": indices.stop - 1,
         "domain": stream.domain_of(indices.start),
         "strategy": run.strategy.name,
         "models_updated": len(reports),
-        "models": [r.__dict__ for r in reports],
+        "models": [r.entry() for r in reports],
         "records_new": sum(r.new_records for r in reports),
         "records_old": sum(r.old_records for r in reports),
         "gradient_steps": sum(r.steps for r in reports),
@@ -711,6 +739,7 @@ def _update(
         state.extra[COMPETENCE] = ledger.state()
     workspace.save_state(state)
     workspace.drop_old_banks(bank_file)
+    log_fit_curves(logger, curves, cycle)
     if reports:
         log.info(
             "update %d: %d models, %d gradient steps, %.1f s",
@@ -719,6 +748,21 @@ def _update(
             record["gradient_steps"],
             seconds,
         )
+
+
+def fit_curves(reports: list[ModelUpdate]) -> list[dict[str, Any]]:
+    """An update's loss curves in the order they were fitted (a list: JSON objects are
+    written with sorted keys, and the order numbers the logger's epochs)."""
+    return [
+        {"model": r.model, "curve": name, "losses": losses}
+        for r in reports
+        for name, losses in r.curves.items()
+    ]
+
+
+def log_fit_curves(logger: Any, curves: list[dict[str, Any]], cycle: int) -> None:
+    """One update's loss curves, `fit/<kind:key>/<curve>` at that cycle (loggers.py)."""
+    logger.log_fits([(c["model"], {c["curve"]: c["losses"]}) for c in curves], cycle)
 
 
 def _forgetting(

@@ -46,6 +46,7 @@ from tamp_ll.experiments.common import (
     positive_int,
     summarize,
 )
+from tamp_ll.experiments.loggers import RunLogger
 from tamp_ll.experiments.parallel import PlanRecipe, plan_indices
 from tamp_ll.experiments.parallel import build as build_recipe
 from tamp_ll.learning.aux_norm import config_key, load_or_estimate
@@ -282,13 +283,15 @@ def train_banks(
     seed: int,
     run_dir: Path,
     summary: dict[str, Any],
+    logger: RunLogger | None = None,
 ) -> dict[str, ModelBank]:
     """Collect each domain's data, then fit the banks its samplers need (then save them).
 
     Every fit of the study (each domain's, and a suite's cross-domain generic models) runs in
     one pool of `offline.workers` processes, longest first, so no worker idles at the end of
     one domain's fits while another domain's wait; fits are seeded, so the models are those
-    of fitting each bank by itself, bit for bit.
+    of fitting each bank by itself, bit for bit. Each fit's loss curves go to `logger` as
+    `fit/<bank>/<kind:key>/<curve>`; the summary keeps their first and final epochs.
     """
     trainer = build_trainer_settings(cfg)
     aux_settings = build_aux_norm_settings(cfg)
@@ -349,16 +352,21 @@ def train_banks(
     t1 = time.perf_counter()
     every_job = [job for name in jobs for job in jobs[name]]
     fitted = iter(fit_jobs(every_job, trainer, int(cfg.offline.workers)))
+    curves: list[tuple[str, dict[str, list[float]]]] = []  # every fit, side by side
     for name, bank_jobs in jobs.items():
         updates = apply_updates(banks[name], bank_jobs, [next(fitted) for _ in bank_jobs])
         train_info.setdefault(name, {}).update(
             models={u.model: u.new_records for u in updates},
             fit_s=sum(u.seconds for u in updates),  # its fits' own seconds (the pool shares)
+            losses={u.model: u.losses() for u in updates},
         )
+        curves += [(f"{name}/{u.model}", u.curves) for u in updates]
         log.info(
             "%s: fitted %d models (%.0f s of fits)", name, len(updates), train_info[name]["fit_s"]
         )
     summary["fit_wall_s"] = time.perf_counter() - t1
+    if logger is not None:
+        logger.log_fits(curves)
     if single:
         banks[CROSS_DOMAIN] = banks[members[0][0]]
     else:
@@ -448,7 +456,7 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
             meta_k = banks[members[0][0]].meta.get("num_train_problems")
             summary["num_train_problems"] = int(meta_k or off.num_train_problems)
         else:
-            banks = train_banks(cfg, members, samplers, seed, ctx.run_dir, summary)
+            banks = train_banks(cfg, members, samplers, seed, ctx.run_dir, summary, logger)
         phase = "evaluating"
         recorded: dict[str, ReferenceData] = {}
         for step, entry in enumerate(evaluation_order(entries, references)):
@@ -465,6 +473,20 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
             if data is not None:
                 recorded[entry] = data
             logger.log({"sampler_index": step, **result}, step=step)
+        phase = "writing the results"
+        summary["wall_time_s"] = time.perf_counter() - start
+        table = results_table(summary["samplers"], per_domain=len(members) > 1)
+        (ctx.run_dir / "results.md").write_text(table + "\n")
+        from tamp_ll.analysis.plots import plot_sampler_comparison
+
+        plot_sampler_comparison(
+            summary["samplers"],
+            ctx.run_dir / "samplers.png",
+            title=f"{domain.name}: K={summary['num_train_problems']} training problems per domain",
+        )
+        write_json_atomic(ctx.run_dir / "summary.json", summary)
+        logger.log_figure("figures/samplers", ctx.run_dir / "samplers.png")
+        log.info("offline results on %s:\n%s", domain.name, table)
     except KeyboardInterrupt as exc:
         status = "interrupted"
         summary.update(interrupted=True, wall_time_s=time.perf_counter() - start)
@@ -476,18 +498,6 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
         ) from exc
     finally:
         logger.finish(status)
-    summary["wall_time_s"] = time.perf_counter() - start
-    table = results_table(summary["samplers"], per_domain=len(members) > 1)
-    (ctx.run_dir / "results.md").write_text(table + "\n")
-    from tamp_ll.analysis.plots import plot_sampler_comparison
-
-    plot_sampler_comparison(
-        summary["samplers"],
-        ctx.run_dir / "samplers.png",
-        title=f"{domain.name}: K={summary['num_train_problems']} training problems per domain",
-    )
-    write_json_atomic(ctx.run_dir / "summary.json", summary)
-    log.info("offline results on %s:\n%s", domain.name, table)
     log.info("%s", outputs_line(ctx.run_dir, OUTPUTS))
     return summary
 

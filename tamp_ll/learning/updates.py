@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, replace
-from typing import Any
+from dataclasses import dataclass, field, replace
+from typing import Any, NamedTuple
 
 import numpy as np
 from torch import nn
@@ -16,16 +16,18 @@ from tamp_ll.learning.strategies import RetrainStrategy, UpdateStrategy
 from tamp_ll.models.bank import ControllerSchema, ModelBank, ModelSpec
 from tamp_ll.models.config import TrainerSettings
 from tamp_ll.models.diffusion import DiffusionModel
-from tamp_ll.models.fitting import seeded_init
+from tamp_ll.models.fitting import recording_losses, seeded_init
 from tamp_ll.models.nsrt import NSRTModel
 
 Arrays = dict[str, np.ndarray]
 SCRATCH = RetrainStrategy()  # offline fits: fresh models on all data
+# The loss curve of each `fit_module` call of a model's fit, by family, in call order.
+CURVE_NAMES = {"diffusion": ("loss",), "nsrt": ("regressor_loss", "classifier_loss")}
 
 
 @dataclass(frozen=True)
 class ModelUpdate:
-    """What one model's update did (a `cycles.jsonl` entry)."""
+    """What one model's update did (`entry()` is its `cycles.jsonl` entry)."""
 
     model: str  # "kind:key"
     fresh: bool  # fitted from scratch (new model, or retrain)
@@ -34,6 +36,31 @@ class ModelUpdate:
     epochs: int
     steps: int
     seconds: float
+    # curve name -> mean training loss per epoch (NSRT: regressor, then classifier if fitted)
+    curves: dict[str, list[float]] = field(default_factory=dict)
+
+    def losses(self) -> dict[str, float]:
+        """Each curve's first and final epoch loss, as `<curve>_first` / `<curve>_final`."""
+        out = {}
+        for name, curve in self.curves.items():
+            if curve:
+                out[f"{name}_first"], out[f"{name}_final"] = curve[0], curve[-1]
+        return out
+
+    def entry(self) -> dict[str, Any]:
+        """The `cycles.jsonl` entry: counts, timing and the first / final losses (the whole
+        curves go to the run's logger)."""
+        fields = {k: v for k, v in self.__dict__.items() if k != "curves"}
+        return {**fields, **self.losses()}
+
+
+class Fitted(NamedTuple):
+    """One fit's outcome, from whichever process ran it."""
+
+    model: nn.Module
+    steps: int
+    seconds: float
+    curves: dict[str, list[float]]
 
 
 def keys_with_data(data: TransitionDataset, spec: ModelSpec, field: str) -> list[str]:
@@ -140,14 +167,15 @@ def prepare_updates(
 
 
 def apply_updates(
-    bank: ModelBank, jobs: Sequence[_FitJob], fitted: Sequence[tuple[nn.Module, int, float]]
+    bank: ModelBank, jobs: Sequence[_FitJob], fitted: Sequence[Fitted]
 ) -> list[ModelUpdate]:
     """Put the fitted models of `prepare_updates`'s jobs into the bank; their reports."""
     reports = []
-    for job, (model, steps, fit_s) in zip(jobs, fitted, strict=True):
-        bank.put(job.kind, job.key, model)
+    for job, done in zip(jobs, fitted, strict=True):
+        bank.put(job.kind, job.key, done.model)
         bank.data_counts[f"{job.kind}:{job.key}"] = job.data_count
-        reports.append(replace(job.report, steps=steps, seconds=job.prepare_s + fit_s))
+        seconds = job.prepare_s + done.seconds
+        reports.append(replace(job.report, steps=done.steps, seconds=seconds, curves=done.curves))
     return reports
 
 
@@ -162,19 +190,22 @@ class _FitJob:
     report: ModelUpdate  # steps and seconds are filled in after the fit
     data_count: int
     expected_steps: int  # gradient steps the fit will take (its cost, for dispatch order)
+    curve_names: tuple[str, ...]  # CURVE_NAMES of the model's family
     prepare_s: float = 0.0
 
 
-def _run_fit(
-    job: _FitJob, trainer: TrainerSettings | None, torch_threads: int
-) -> tuple[nn.Module, int, float]:
-    """(fitted model, gradient steps, seconds); seeded, so any process gives the same model."""
+def _run_fit(job: _FitJob, trainer: TrainerSettings | None, torch_threads: int) -> Fitted:
+    """The fitted model, its gradient steps, seconds and loss curves; seeded, so any process
+    gives the same model (recording the losses changes no weight)."""
     import torch
 
     torch.set_num_threads(torch_threads)
     start = time.perf_counter()
-    steps = job.model.fit(*job.fit_args, trainer)
-    return job.model, steps, time.perf_counter() - start
+    with recording_losses() as curves:
+        steps = job.model.fit(*job.fit_args, trainer)
+    seconds = time.perf_counter() - start
+    # NSRT without negatives fits no classifier: fewer curves than names
+    return Fitted(job.model, steps, seconds, dict(zip(job.curve_names, curves, strict=False)))
 
 
 def _loader_steps(datamodule: Any) -> int:
@@ -190,7 +221,7 @@ def dispatch_order(expected_steps: Sequence[int]) -> list[int]:
 
 def fit_jobs(
     jobs: Sequence[_FitJob], trainer: TrainerSettings | None, workers: int = 1
-) -> list[tuple[nn.Module, int, float]]:
+) -> list[Fitted]:
     """Run the fits here (`workers` 1) or in that many loky processes; results in job order.
 
     Fits are seeded and independent, so neither the process nor the order changes a model.
@@ -329,6 +360,7 @@ def _prepare_diffusion(
         ModelUpdate(f"{kind}:{key}", plan.fresh, _num(plan.new), _num(plan.old), epochs, 0, 0.0),
         _num(plan.new) + _num(_select(old, spec, key, positives)),
         epochs * _loader_steps(datamodule),
+        CURVE_NAMES["diffusion"],
     )
 
 
@@ -424,4 +456,5 @@ def _prepare_nsrt(
         _num(plan.new) + _num(_select(old, spec, key, positives)),
         epochs[0] * _loader_steps(regressor_data)
         + (epochs[1] * _loader_steps(classifier_data) if classifier_data is not None else 0),
+        CURVE_NAMES["nsrt"],
     )

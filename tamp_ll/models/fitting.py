@@ -3,6 +3,12 @@
 A batch is always a tuple of *parts*, each a tuple of tensors: one part for a plain pass over
 one dataset, two (old, new) for a replay step whose loss sums both parts. Slicing whole
 tensors avoids a per-sample DataLoader, which doubles the step time on a CPU.
+
+Inside `recording_losses()` every fit also records its mean training loss per epoch (the loss
+each step optimizes, both parts summed under replay), the same under both loops. The step
+losses are summed on their device and read back once per fit: a per-step `.item()` or
+`self.log` would cost a host sync, or Lightning's logging machinery, at every step. No fit
+keeps a held-out split, so there is no held-out loss to record.
 """
 
 from __future__ import annotations
@@ -13,6 +19,7 @@ import os
 import signal
 import warnings
 from collections.abc import Callable, Iterator, Sequence
+from contextvars import ContextVar
 from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 import torch
@@ -33,6 +40,8 @@ ModuleT = TypeVar("ModuleT", bound=torch.nn.Module)
 INTERRUPT_ENV = "TAMP_LL_INTERRUPT"  # test hook: `fit` sends this process SIGINT in a fit
 Tensors = tuple[torch.Tensor, ...]
 Batch = tuple[Tensors, ...]
+# The curves of the fits inside `recording_losses()` (None outside: nothing is recorded).
+_CURVES: ContextVar[list[list[float]] | None] = ContextVar("fit_curves", default=None)
 
 
 class InterruptedFit(KeyboardInterrupt):
@@ -101,6 +110,46 @@ class BalancedLoader:
             yield (old_part, new_part)
 
 
+class EpochLosses:
+    """A fit's step losses summed on their device, one mean per epoch, read back once."""
+
+    def __init__(self) -> None:
+        self.total: torch.Tensor | None = None  # this epoch's sum so far
+        self.steps = 0  # this epoch's steps so far
+        self.means: list[torch.Tensor] = []  # one 0-d tensor per finished epoch
+
+    def add(self, loss: torch.Tensor) -> None:
+        """One step's loss (no host sync: an in-place add on the loss's device)."""
+        loss = loss.detach()
+        if self.total is None:
+            # float64 sums, where the device has them, so long epochs lose no precision
+            dtype = torch.float32 if loss.device.type == "mps" else torch.float64
+            self.total = torch.zeros((), dtype=dtype, device=loss.device)
+        self.total.add_(loss)
+        self.steps += 1
+
+    def end_epoch(self) -> None:
+        """Close the epoch: its mean loss (still on the device)."""
+        if self.total is not None and self.steps:
+            self.means.append(self.total / self.steps)
+        self.total, self.steps = None, 0
+
+    def curve(self) -> list[float]:
+        """The epochs' mean losses as floats (the one host transfer of the fit)."""
+        return torch.stack(self.means).tolist() if self.means else []
+
+
+@contextlib.contextmanager
+def recording_losses() -> Iterator[list[list[float]]]:
+    """Inside: each `fit_module` call appends its per-epoch mean training losses (in order)."""
+    curves: list[list[float]] = []
+    token = _CURVES.set(curves)
+    try:
+        yield curves
+    finally:
+        _CURVES.reset(token)
+
+
 def seeded_init(seed: int, build: Callable[..., ModuleT], *args: Any, **kwargs: Any) -> ModuleT:
     """`build(*args, **kwargs)` with weight initialization drawn from `seed`, not call order."""
     with torch.random.fork_rng():
@@ -127,15 +176,34 @@ def fit_module(
     """Run `epochs` passes over a DataModule; returns steps.
 
     `trainer.loop` picks a fresh `lightning.Trainer` or the bare loop of the same steps.
+    Inside `recording_losses()` the fit's per-epoch mean losses are appended there (the
+    weights are the same with or without).
     Lightning turns Ctrl-C into `exit(1)`; that is raised again here as `InterruptedFit`, so
     experiments can save what they have and report the interruption.
     """
     if os.environ.get(INTERRUPT_ENV) == "fit":  # test hook: Ctrl-C while a model fits
         os.kill(os.getpid(), signal.SIGINT)
     settings = trainer or TrainerSettings()
+    curves = _CURVES.get()
+    losses = EpochLosses() if curves is not None else None
     torch.manual_seed(seed)
     if settings.loop == "plain":
-        return _plain_fit(module, datamodule, epochs, settings.precision)
+        steps = _plain_fit(module, datamodule, epochs, settings.precision, losses)
+    else:
+        steps = _lightning_fit(module, datamodule, epochs, settings, losses)
+    if curves is not None and losses is not None:
+        curves.append(losses.curve())
+    return steps
+
+
+def _lightning_fit(
+    module: L.LightningModule,
+    datamodule: Any,
+    epochs: int,
+    settings: TrainerSettings,
+    losses: EpochLosses | None,
+) -> int:
+    """`epochs` passes with a fresh `lightning.Trainer`; returns steps."""
     _quiet_lightning()
     import lightning as L
 
@@ -150,7 +218,7 @@ def fit_module(
         enable_model_summary=False,
         num_sanity_val_steps=0,
         log_every_n_steps=1_000_000,
-        callbacks=[_safe_point_callback()],
+        callbacks=[_step_callback(losses)],
     )
     try:
         fitter.fit(module, datamodule=datamodule)
@@ -169,19 +237,38 @@ def _autocast(precision: str) -> Any:
     return contextlib.nullcontext()
 
 
-def _safe_point_callback() -> L.Callback:
-    """A Lightning callback that raises a pending Ctrl-C after every step (core/interrupts)."""
+def _step_callback(losses: EpochLosses | None) -> L.Callback:
+    """A Lightning callback that raises a pending Ctrl-C after every step (core/interrupts)
+    and, given `losses`, adds each step's loss there."""
     import lightning as L
 
-    class SafePoint(L.Callback):
-        def on_train_batch_end(self, *args: Any, **kwargs: Any) -> None:
+    class StepHooks(L.Callback):
+        def on_train_batch_end(
+            self,
+            trainer: L.Trainer,
+            module: L.LightningModule,
+            outputs: Any,
+            batch: Any,
+            batch_idx: int,
+        ) -> None:
+            if losses is not None:
+                # Lightning's own detached copy of what `training_step` returned
+                losses.add(outputs["loss"])
             interrupts.check()
 
-    return SafePoint()
+        def on_train_epoch_end(self, *args: Any, **kwargs: Any) -> None:
+            if losses is not None:
+                losses.end_epoch()
+
+    return StepHooks()
 
 
 def _plain_fit(
-    module: L.LightningModule, datamodule: Any, epochs: int, precision: str = "32-true"
+    module: L.LightningModule,
+    datamodule: Any,
+    epochs: int,
+    precision: str = "32-true",
+    losses: EpochLosses | None = None,
 ) -> int:
     """Lightning's automatic optimization, step for step, in a bare loop; returns steps.
 
@@ -203,7 +290,11 @@ def _plain_fit(
                 loss.backward()
                 optimizer.step()
                 steps += 1
+                if losses is not None:
+                    losses.add(loss)
                 interrupts.check()  # a safe point: a pending Ctrl-C lands here
+            if losses is not None:
+                losses.end_epoch()
     except KeyboardInterrupt as exc:
         raise InterruptedFit("interrupted while fitting a model") from exc
     keep = getattr(module, "keep_optimizer_state", None)

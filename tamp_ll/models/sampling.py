@@ -7,7 +7,7 @@ to the previous kept step s:
 
     x_s = clean_coef * clip(x0_hat) + current_coef * x_t + std * z.
 
-With eta = 1 this is the DDPM posterior q(x_s | x_t, x0) (for k = T exactly today's ancestral
+With eta = 1 this is the DDPM posterior q(x_s | x_t, x0) (for k = T exactly the T-step ancestral
 step, coefficients computed by the same expressions from the same betas); with eta < 1 it is
 DDIM with the noise re-derived from the clipped estimate, eta = 0 deterministic.
 

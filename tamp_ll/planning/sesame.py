@@ -202,6 +202,7 @@ class SeSamEPlanner:
         start = time.perf_counter()
         search = _Search()
         budget = self.config.max_samples_total
+        sampler.use_budgets(self.config.max_samples_per_step, budget)
         sampler.reset()
         t0 = time.perf_counter()
         generator = self.skeletons(task)

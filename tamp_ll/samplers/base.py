@@ -47,6 +47,9 @@ BASE_SAMPLERS = ("auto", "uniform", "handcrafted")
 TRAINING_SCOPES = ("domain", "all")
 FEATURE_CACHE = "sampler_features"  # State.cache entry: (id(domain), objects) -> features
 PRECHECK_AUTO = "auto"  # sampler.proposal_precheck: on under features=scene, off under operator
+# sampler.candidate_batch_size: auto sizes each batch to the planner's per-step budget M (the
+# calls one step makes at a state before it backtracks) times the candidates a call takes.
+CANDIDATE_BATCH_AUTO = "auto"
 
 
 def make_base_sampler(domain: Domain, name: str = "auto") -> Sampler:
@@ -76,6 +79,19 @@ def precheck_enabled(value: Any, domain: Domain) -> bool:
     if value == PRECHECK_AUTO:
         return domain.feature_group.split("[", 1)[0] != DEFAULT_FEATURE_GROUP
     raise ValueError(f"sampler.proposal_precheck must be auto, true or false, got {value!r}")
+
+
+def candidate_batch_setting(value: Any) -> int | str | None:
+    """`sampler.candidate_batch_size`: null (the bank's `model.candidate_batch_size`, 25 by
+    default), auto (M, the planner's `max_samples_per_step`) or a positive integer."""
+    if value is None or value == CANDIDATE_BATCH_AUTO:
+        return value
+    if isinstance(value, int) and not isinstance(value, bool) and value > 0:
+        return value
+    raise ValueError(
+        "sampler.candidate_batch_size must be a positive integer, auto (M, the planner's "
+        f"max_samples_per_step) or null (the bank's model.candidate_batch_size), got {value!r}"
+    )
 
 
 CandidateRequest = tuple[str, str, Any]  # (table, key, model)
@@ -203,7 +219,7 @@ class LearnedSampler(CostedSampler):
         checkpoint: str | None = None,
         bank: ModelBank | None = None,
         base_sampler: str = "auto",
-        candidate_batch_size: int | None = None,
+        candidate_batch_size: int | str | None = None,
         training_scope: str | None = None,
         proposal_precheck: bool | str = PRECHECK_AUTO,
     ) -> None:
@@ -220,13 +236,11 @@ class LearnedSampler(CostedSampler):
                     f"(choose from: {', '.join(TRAINING_SCOPES)})"
                 )
             self.training_scope = training_scope
-        if candidate_batch_size is not None and candidate_batch_size <= 0:
-            raise ValueError(
-                f"sampler.candidate_batch_size must be positive or null, got {candidate_batch_size}"
-            )
-        self._candidate_batch_size = candidate_batch_size
+        self._candidate_batch_size = candidate_batch_setting(candidate_batch_size)
+        self._per_step: int | None = None  # M, once a planner has said it (use_budgets)
         self.bank: ModelBank | None = None
-        self.cache = CandidateCache(candidate_batch_size or 1)
+        explicit = self._candidate_batch_size
+        self.cache = CandidateCache(explicit if isinstance(explicit, int) else 1)
         if bank is None and checkpoint:
             bank = ModelBank.load(checkpoint)
         if bank is not None:
@@ -241,7 +255,28 @@ class LearnedSampler(CostedSampler):
         bank.check_compatible(self.domain)
         self.check_bank(bank)
         self.bank = bank
-        self.cache = CandidateCache(self._candidate_batch_size or bank.config.candidate_batch_size)
+        self.cache = CandidateCache(self.refill_size())
+
+    def candidates_per_call(self) -> int:
+        """Candidates one call takes from each of its models' batches (1; the mixture's
+        `best_of_n` weightings take n)."""
+        return 1
+
+    def refill_size(self) -> int:
+        """Candidates per refill: the explicit setting, M x `candidates_per_call` under auto
+        once a planner has given M (the bank's size before), else the bank's."""
+        setting = self._candidate_batch_size
+        if isinstance(setting, int):
+            return setting
+        if setting == CANDIDATE_BATCH_AUTO and self._per_step is not None:
+            return self._per_step * self.candidates_per_call()
+        return self.bank.config.candidate_batch_size if self.bank is not None else 1
+
+    def use_budgets(self, max_samples_per_step: int, max_samples_total: int | None) -> None:
+        """The planner's M and B, before each problem: `auto` sizes the batches to M."""
+        if self._candidate_batch_size == CANDIDATE_BATCH_AUTO:
+            self._per_step = max_samples_per_step
+            self.cache.batch_size = self.refill_size()
 
     def use_sampling_settings(self, model_config: Mapping[str, Any]) -> dict[str, Any]:
         """Sample with a run's `model` sampling fields (k, eta, backend, batch size).

@@ -28,7 +28,7 @@ class DiffusionSampler(LearnedSampler):
         checkpoint: str | None = None,
         bank: ModelBank | None = None,
         base_sampler: str = "auto",
-        candidate_batch_size: int | None = None,
+        candidate_batch_size: int | str | None = None,
         training_scope: str | None = None,
         proposal_precheck: bool | str = PRECHECK_AUTO,
     ) -> None:

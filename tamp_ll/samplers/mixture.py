@@ -78,7 +78,7 @@ class MixtureSampler(LearnedSampler):
         checkpoint: str | None = None,
         bank: ModelBank | None = None,
         base_sampler: str = "auto",
-        candidate_batch_size: int | None = None,
+        candidate_batch_size: int | str | None = None,
         training_scope: str | None = None,
         reuse_unchosen: bool = False,
         proposal_precheck: bool | str = PRECHECK_AUTO,
@@ -108,6 +108,11 @@ class MixtureSampler(LearnedSampler):
     def required_models(self) -> tuple[ModelSpec, ...]:
         """Specialized and generic tables (of the weighting's aux target)."""
         return self.specs
+
+    def candidates_per_call(self) -> int:
+        """Each call takes `candidates_per_component` candidates of every trained component
+        (1: the paper's mixture; `best_of_5`: 5), so `candidate_batch_size=auto` is M x that."""
+        return int(getattr(self.weighting, "candidates_per_component", 1))
 
     def check_bank(self, bank: ModelBank) -> None:
         """Aux-error weightings need the bank's aux normalization (for their aux target) of

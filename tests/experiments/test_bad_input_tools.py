@@ -273,7 +273,7 @@ def test_the_hand_made_study_aggregates(study, tmp_path, capsys):
     results.main(["collect", str(study), str(tmp_path / "c")])
     assert (tmp_path / "a" / "lifelong.md").exists() and (tmp_path / "b" / "table.md").exists()
     assert len(list((tmp_path / "c").iterdir())) == 4
-    assert "| uniform | 2 |" in (tmp_path / "a" / "lifelong.md").read_text()
+    assert "| uniform | 2 (0,1) |" in (tmp_path / "a" / "lifelong.md").read_text()
 
 
 MAINS = {"lifelong": lifelong.main, "offline_study": offline_study.main}

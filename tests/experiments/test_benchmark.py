@@ -55,6 +55,9 @@ def test_benchmark_writes_every_section(benchmark_run):
     loops = training["loops"]
     assert set(loops) == {"lightning", "plain", "plain, bf16-mixed"}
     assert loops["plain"]["steps"] == loops["plain, bf16-mixed"]["steps"] == training["steps"]
+    logging_cost = training["loss_logging"]  # 8 batches per epoch of the timed fit
+    assert logging_cost["steps"] == 8 * logging_cost["epochs"] and logging_cost["fit_s"] > 0
+    assert logging_cost["isolated_ratio"] >= 1.0
     side = result["side_by_side"]
     assert set(side["samplers"]) == {
         "uniform",

@@ -216,22 +216,23 @@ def test_aggregating_hand_made_runs(tmp_path):
     assert mixture.solved_at(300.0) == pytest.approx(1.5)
     assert mixture.solved_at(50.0) == pytest.approx(0.5)
     table = analysis.markdown_table(curves).splitlines()
-    assert "uniform's spend (300 samples)" in table[0]
-    assert "least spend (150 samples)" in table[0]
-    # per attempted problem: 50, 100 -> 75 ± 25; at the least spend uniform has solved 0.75
-    # vs uniform: 75 / 150; no cycles.jsonl in these folders: no training columns
-    assert (
-        table[2]
-        == "| mixture+replay | 2 | 75 ± 25 | 0.50x | 1.5 | 1.5 | 1.5 ± 0.5 | 150 ± 50 | - | - |"
+    assert "solved at uniform's total spend (same seeds)" in table[0]
+    # per attempted problem: 50, 100 -> 75 ± 25; vs uniform: 75 / 150; at uniform's 2-seed
+    # spend (300) the mixture has solved 1.5; no cycles.jsonl here: no training columns
+    assert table[2] == (
+        "| mixture+replay | 2 (0,1) | 75 ± 25 | 0.50x | 1.5 (300 samples) | 1.5 ± 0.5 "
+        "| 150 ± 50 | - | - |"
     )
-    assert (
-        table[3] == "| uniform | 2 | 150 ± 50 | 1.00x | 1.5 | 0.8 | 1.5 ± 0.5 | 300 ± 100 | - | - |"
+    assert table[3] == (
+        "| uniform | 2 (0,1) | 150 ± 50 | 1.00x | 1.5 (300 samples) | 1.5 ± 0.5 "
+        "| 300 ± 100 | - | - |"
     )
-    # A method on seed 1 alone is compared with seed 1's uniform (200 a problem), not 150.
+    # A method on seed 1 alone is compared with seed 1's uniform (200 a problem, 400 in all),
+    # not with both seeds' (150, 300); by 400 samples generic has solved both its problems.
     fake("g1", "generic+replay", 1, [100, 100], [1, 1])
     table = analysis.markdown_table(analysis.read_runs(tmp_path)).splitlines()
     assert next(r for r in table if r.startswith("| generic+replay |")).startswith(
-        "| generic+replay | 1 | 100 ± 0 | 0.50x |"
+        "| generic+replay | 1 (1) | 100 ± 0 | 0.50x | 2.0 (400 samples) |"
     )
     analysis.main([str(tmp_path)])
     assert (tmp_path / "lifelong.png").exists() and (tmp_path / "lifelong.md").exists()

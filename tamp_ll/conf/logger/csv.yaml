@@ -1,2 +1,2 @@
-# Also metrics.csv in the run directory (Lightning's CSVLogger; columns grow with new keys).
+# Also metrics.csv in the run directory (Lightning's CSVLogger): records and fit loss curves.
 _target_: tamp_ll.experiments.loggers.csv_logger

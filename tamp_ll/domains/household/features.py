@@ -73,6 +73,7 @@ from tamp_ll.domains.household.symbolic import (
     PLACE_UNDER,
     TARGET_FRAME_OPERATORS,
 )
+from tamp_ll.domains.neighbors import neighbor_block
 
 # Feature roles of each controller's objects: generic models pool operators by controller,
 # so the names must not depend on the operator (GraspFromSurface vs GraspFromContainer).
@@ -143,6 +144,85 @@ def aux_signals(state: State, ground_op: GroundOperator, params: np.ndarray) -> 
         reach = float(np.linalg.norm(hand - shoulder(state[ROBOT])))
         return np.concatenate([center, local, [yaw, relative], hand[:2], [reach]])
     return np.empty(0)
+
+
+def _turned(points: np.ndarray, yaw: float, inverse: bool = False) -> np.ndarray:
+    """The first two columns of rows (n, >= 2) turned by +yaw (`geo.from_frame`'s product),
+    or by -yaw with `inverse` (`geo.to_frame`'s). One product per row, stacked: a single
+    (n, 2) x (2, 2) product would round some entries differently in the last bit than the
+    per-row form's product (another BLAS kernel), this one equals it bit for bit."""
+    turn = geo.rot2(yaw) if inverse else geo.rot2(yaw).T
+    return np.matmul(points[:, None, :2], turn)[:, 0]
+
+
+def _norm3(rows: np.ndarray) -> np.ndarray:
+    """Row norms of (n, 3), summed in the order `np.linalg.norm` sums one 3-vector."""
+    return np.sqrt(rows[:, 0] * rows[:, 0] + rows[:, 1] * rows[:, 1] + rows[:, 2] * rows[:, 2])
+
+
+def _wrap(angle: np.ndarray) -> np.ndarray:
+    """`geo.wrap_angle` of every row (np.mod rounds as Python's float % does)."""
+    return np.mod(angle + math.pi, 2 * math.pi) - math.pi
+
+
+def aux_signals_batch(state: State, ground_op: GroundOperator, params: np.ndarray) -> np.ndarray:
+    """`aux_signals` of every row of params (n, d) at once -> (n, D): the mixture scores a
+    whole candidate batch with it, and the records' aux signals of one (state, operator)
+    come from it. Each element is computed by the per-row form's operations in the same
+    order (the frame products row by row, `math` for the angles, numpy's SIMD arctan2 and
+    cos differ in the last bit), so it equals stacking `aux_signals` row by row
+    (tests/domains/household/test_aux_batch.py)."""
+    controller = ground_op.controller
+    params = np.atleast_2d(np.asarray(params, dtype=float))
+    params = np.clip(params, controller.low_array, controller.high_array)
+    n, name, objs = len(params), controller.name, ground_op.objects
+    robot = state[ROBOT]
+    if name == NAVIGATE.name:
+        vec = state[objs[0]]
+        center, yaw_o = vec[POS], yaw_of(vec)
+        if target_frame_nav(controller.param_names):
+            angles = [yaw_o + bearing for bearing in params[:, 1].tolist()]
+            dx = params[:, 0] * np.array([math.cos(a) for a in angles])
+            dy = params[:, 0] * np.array([math.sin(a) for a in angles])
+        else:
+            dx, dy = params[:, 0], params[:, 1]
+        xy = np.column_stack([center[0] + dx, center[1] + dy])
+        yaw = np.array([math.atan2(-b, -a) for a, b in zip(dx.tolist(), dy.tolist(), strict=True)])
+        local = _turned(xy - center[:2], yaw_o, inverse=True)
+        gap = np.maximum(np.abs(local) - vec[EXTENTS][:2] / 2, 0.0)
+        distance = np.hypot(gap[:, 0], gap[:, 1])
+        return np.column_stack([xy, yaw, local, _wrap(yaw - yaw_o), distance])
+    if name == GRASP.name:
+        vec = state[objs[0]]
+        center, yaw_o = vec[POS], yaw_of(vec)
+        hand = params[:, :3].copy()
+        hand[:, :2] = _turned(params, yaw_o)
+        hand += center
+        local = hand - center
+        local[:, :2] = _turned(local, yaw_o, inverse=True)
+        gap = _norm3(np.maximum(np.abs(local) - vec[EXTENTS] / 2, 0.0))
+        reach = _norm3(hand - shoulder(robot))
+        return np.column_stack([hand, local, gap, reach])
+    if name in PLACE_CONTROLLERS:
+        obj, target = objs[0], objs[1]
+        if state[obj][HELD_IDX] < 0.5:
+            return np.zeros((n, 11))
+        tvec, vec = state[target], state[obj]
+        tcenter, yaw_t = tvec[POS], yaw_of(tvec)
+        center = params[:, :3].copy()
+        center[:, :2] = _turned(params, yaw_t)
+        center += tcenter
+        yaw = yaw_of(vec)
+        grip = geo.to_frame(robot[HAND], vec[POS], yaw)
+        turned_grip = grip.copy()
+        turned_grip[:2] = grip[:2] @ geo.rot2(yaw).T  # geo.from_frame's product
+        hand = turned_grip + center
+        local = center - tcenter
+        local[:, :2] = _turned(local, yaw_t, inverse=True)
+        angles = np.broadcast_to([yaw, geo.wrap_angle(yaw - yaw_t)], (n, 2))
+        reach = _norm3(hand - shoulder(robot))
+        return np.column_stack([center, local, angles, hand[:, :2], reach])
+    return np.empty((n, 0))
 
 
 # ----- feature sets (the `features` config group) -----------------------------------------
@@ -363,16 +443,8 @@ class SceneFeatures:
 
     def neighbor_block(self, rows: np.ndarray, gaps: np.ndarray) -> np.ndarray:
         """The `neighbors` rows nearest the target's centre among those whose gap is within
-        `radius`, each with mask 1, padded with zero rows. Order-free: sorted by distance
-        to the target's centre, ties broken by the rows' own values."""
-        block = np.zeros((self.neighbors, len(NEIGHBOR_NAMES)))
-        near = rows[gaps <= self.radius]
-        if len(near):
-            distance = np.hypot(near[:, 0], near[:, 1])
-            order = np.lexsort((*near.T[::-1], distance))[: self.neighbors]
-            block[: len(order), :-1] = near[order]
-            block[: len(order), -1] = 1.0
-        return block.ravel()
+        `radius`, each with mask 1, padded with zero rows (domains/neighbors.py)."""
+        return neighbor_block(rows, gaps, self.neighbors, self.radius, len(NEIGHBOR_NAMES))
 
 
 def neighbor_rows(

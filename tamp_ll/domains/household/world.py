@@ -192,6 +192,12 @@ class HouseholdDomain(Domain):
         """Intended targets: world frame and the target object's frame (no simulation)."""
         return feats.aux_signals(state, ground_op, params)
 
+    def aux_signals_batch(
+        self, state: State, ground_op: GroundOperator, params: np.ndarray
+    ) -> np.ndarray:
+        """`aux_signals` of every row of params at once, equal to the per-row form."""
+        return feats.aux_signals_batch(state, ground_op, params)
+
     # ----- hand-crafted sampler (handcrafted.py) ------------------------------------------
     def handcrafted_draw(
         self,

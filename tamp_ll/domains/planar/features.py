@@ -37,6 +37,7 @@ from tamp_ll.core.interfaces import (
     parse_feature_spec,
 )
 from tamp_ll.core.structs import GroundOperator, Object, State
+from tamp_ll.domains.neighbors import neighbor_block
 from tamp_ll.domains.planar import geometry as geo
 from tamp_ll.domains.planar.types import (
     CONTAINER,
@@ -290,22 +291,10 @@ class SceneFeatures:
         return np.concatenate([np.asarray(b, dtype=float).ravel() for b in block])
 
     def neighbor_block(self, rows: np.ndarray, gaps: np.ndarray) -> np.ndarray:
-        """The `neighbors` rows nearest the target's centre among those whose gap to the
-        target is within `radius`, each with mask 1; padded with zero rows.
-
-        `rows` are [x, y, cos, sin, w, l, container] in the target's frame. Order-free: rows
-        are sorted by their distance to the target's centre, ties broken by their own
-        values, so any order of the rows gives the same block.
-        """
-        block = np.zeros((self.neighbors, len(NEIGHBOR_NAMES)))
-        near = rows[gaps <= self.radius]
-        if len(near):
-            distance = np.hypot(near[:, 0], near[:, 1])
-            # lexsort sorts by its last key first: distance, then x, y, cos, sin, w, l, kind.
-            order = np.lexsort((*near.T[::-1], distance))[: self.neighbors]
-            block[: len(order), :-1] = near[order]
-            block[: len(order), -1] = 1.0
-        return block.ravel()
+        """The `neighbors` rows nearest the target's centre among those within `radius`,
+        order-free (domains/neighbors.py); `rows` are [x, y, cos, sin, w, l, container] in
+        the target's frame."""
+        return neighbor_block(rows, gaps, self.neighbors, self.radius, len(NEIGHBOR_NAMES))
 
     def _container_occupancy(
         self,
