@@ -44,12 +44,17 @@ claims:
       - {kind: lifelong_ratio, study: lifelong_small, method: nsrt+replay}
       - {kind: lifelong_ratio, study: lifelong_paper, method: mixture+replay}
   - claim: Finetuning forgets and does worse
-    status: Does worse; forgetting not yet measured against a control
+    status: Does worse; forgets no more than replay does, on three seeds
     why: >
-      Finetune spends more than replay over the stream. Only the finetune runs have the
-      forgetting evaluation, so the rise on old domains has no replay or retrain control yet.
+      Finetune spends more than replay over the stream. With the forgetting evaluation run for
+      replay and retrain too, on the same seeds, old domains get dearer by the end under
+      finetune and under replay alike, within one s.e. of each other; retrain's do not. The
+      finetune runs start their old domains dearer: its models are worse right after each
+      block, not only at the end.
     evidence:
-      - {kind: forgetting, study: lifelong_small, method: mixture+finetune}
+      - {kind: forgetting, study: forgetting_control, method: mixture+finetune}
+      - {kind: forgetting, study: forgetting_control, method: mixture+replay}
+      - {kind: forgetting, study: forgetting_control, method: mixture+retrain}
       - {kind: lifelong_ratio, study: lifelong_small, method: mixture+finetune, versus: mixture+replay}
   - claim: Replay with a tenth of the epochs matches retraining
     status: Holds

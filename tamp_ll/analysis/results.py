@@ -249,7 +249,8 @@ class Job:
         else:
             domain, k = self.summary.get("domain", "domain"), self.summary["num_train_problems"]
             group = "" if self.features_group == DEFAULT_FEATURES else f"_{self.features_group}"
-            label = f"offline_{domain}_k{k}{group}"
+            data = self.data_suffix.strip(" []").replace(" ", "_")
+            label = f"offline_{domain}_k{k}{group}{f'_{data}' if data else ''}"
         slug = "".join(c if c.isalnum() or c in "-." else "_" for c in label.replace("/", "_"))
         return f"{slug}_seed{self.seed}_{(self.job_hash or 'nohash')[:8]}"
 
@@ -284,7 +285,8 @@ class Discovery:
         )
 
 
-def _job_dirs(root: Path) -> list[Path]:
+def job_dirs(root: Path) -> list[Path]:
+    """The job folders under a root (those being collected left out)."""
     dirs = {p.parent for name in ("summary.json", "run.json") for p in root.rglob(name)}
     return sorted(d for d in dirs if not any(part.startswith(PARTIAL_PREFIX) for part in d.parts))
 
@@ -300,7 +302,7 @@ def discover(roots: Path | Sequence[Path], experiments: Sequence[str] = EXPERIME
     duplicates, unfinished, jobs = [], [], []
     seen_dirs: set[Path] = set()
     for root in roots:
-        for folder in _job_dirs(root):
+        for folder in job_dirs(root):
             if folder.resolve() in seen_dirs:
                 continue
             seen_dirs.add(folder.resolve())

@@ -29,19 +29,15 @@ from __future__ import annotations
 
 import json
 import logging
-import os
-import signal
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
-from tamp_ll.analysis.methods import DEFAULT_FEATURES, features_label, features_suffix
 from tamp_ll.config.loading import ConfigError, load_option
-from tamp_ll.core.io import atomic_path, outputs_line, write_json_atomic
 from tamp_ll.core.keys import controller_key
 from tamp_ll.core.seeding import seed_everything
 from tamp_ll.experiments.common import (
@@ -61,6 +57,19 @@ from tamp_ll.experiments.common import (
     positive_int,
     summarize,
 )
+from tamp_ll.experiments.lifelong_report import (
+    read_jsonl_lines,
+    write_outputs,
+)
+from tamp_ll.experiments.lifelong_state import (
+    STATE_FILE,
+    StreamState,
+    Workspace,
+    append_jsonl,
+    complete_records,
+    fault_point,
+    read_state,
+)
 from tamp_ll.experiments.parallel import PlanRecipe, ProblemOutcome, plan_indices
 from tamp_ll.experiments.verify import DOMAINS_FILE, PLANS_FILE
 from tamp_ll.learning.aux_norm import config_key, load_or_estimate
@@ -72,24 +81,11 @@ from tamp_ll.samplers.base import LearnedSampler, required_models
 from tamp_ll.samplers.competence import CompetenceWeighting, EvidenceLedger, outcome_weighting
 
 log = logging.getLogger(__name__)
-OUTPUTS = (  # the closing line's files
-    "lifelong.png", "metrics.jsonl", "cycles.jsonl", "summary.json", "forgetting.md",
-    "metrics.csv", PLANS_FILE, DOMAINS_FILE,
-)  # fmt: skip
 RESUMABLE = True
 STREAM = 3  # the lifelong stream's problem generators: problem_rngs(seed, index, STREAM)
 FORGETTING_STREAM = 1000  # + the domain's position in lifelong.domains: held-out problems
 DOMAIN_ORDERS = ("shuffled", "fixed")
-STATE_FILE = "state.json"
-CURVES_FILE = "fit_curves.jsonl"  # in workspace/: one line per update, {cycle, curves}
 COMPETENCE = "competence"  # StreamState.extra entry: the evidence ledger's state
-FAULT_ENV = "TAMP_LL_FAULT"  # test hook: SIGKILL this process at a named point
-
-
-def fault_point(name: str) -> None:
-    """Kill the process here if the test hook asks for it (crash-and-resume tests)."""
-    if os.environ.get(FAULT_ENV) == name:
-        os.kill(os.getpid(), signal.SIGKILL)
 
 
 # ----- the stream -------------------------------------------------------------------------
@@ -219,129 +215,6 @@ def build_strategy(cfg: DictConfig) -> UpdateStrategy:
 
 
 # ----- the workspace ----------------------------------------------------------------------
-@dataclass
-class StreamState:
-    """Where the stream stands; saved atomically after every problem and update."""
-
-    problems_done: int = 0
-    updates_done: int = 0
-    forgetting_done: int = 0  # forgetting.jsonl lines written
-    cumulative_samples: int = 0
-    cumulative_solved: int = 0
-    bank_file: str | None = None
-    train_s: float = 0.0  # wall clock of the model updates
-    planning_s: float = 0.0  # the problems' own planning times, summed over workers
-    planning_wall_s: float = 0.0  # wall clock of planning (less than planning_s with workers)
-    extra: dict[str, Any] = field(default_factory=dict)
-
-
-class Workspace:
-    """The run's resumable state: counters, the current bank, the problem store, the logs."""
-
-    def __init__(self, run_dir: Path) -> None:
-        self.run_dir = run_dir
-        self.folder = run_dir / "workspace"
-        self.folder.mkdir(parents=True, exist_ok=True)
-        self.store = ProblemStore(run_dir / "store")
-        self.metrics = run_dir / "metrics.jsonl"
-        self.cycles = run_dir / "cycles.jsonl"
-        self.forgetting = run_dir / "forgetting.jsonl"
-        self.plans = run_dir / PLANS_FILE  # one line per solved stream problem
-        # Every update's whole loss curves, so that a resumed run's logger starts complete
-        # (cycles.jsonl keeps only each curve's first and final epoch).
-        self.curves = self.folder / CURVES_FILE
-
-    def load_state(self) -> StreamState:
-        """The saved state (a fresh one for a new run)."""
-        path = self.folder / STATE_FILE
-        if not path.exists():
-            return StreamState()
-        return read_state(path)
-
-    def save_state(self, state: StreamState) -> None:
-        """Atomically."""
-        write_json_atomic(self.folder / STATE_FILE, state.__dict__)
-
-    def save_bank(self, bank: ModelBank, updates_done: int) -> str:
-        """A new bank file for this many updates (the previous one is kept until committed)."""
-        import torch
-
-        name = f"bank-{updates_done:04d}.pt"
-        with atomic_path(self.folder / name) as tmp:
-            torch.save(bank.state(), tmp)
-            fault_point(f"bank-written:{updates_done - 1}")
-        return name
-
-    def record_domains(self, nodes: dict[str, dict[str, Any]]) -> None:
-        """Write domains.json once; a resume whose domain configs changed is refused."""
-        path = self.run_dir / DOMAINS_FILE
-        current = json.loads(json.dumps(nodes))
-        if path.exists():
-            if json.loads(path.read_text()) != current:
-                raise ConfigError(
-                    f"the domain configs differ from those in {path}: a resumed run plans "
-                    "in the worlds it started with (start a new run instead)"
-                )
-            return
-        write_json_atomic(path, current)
-
-    def drop_old_banks(self, keep: str | None) -> None:
-        """Delete bank files other than the committed one, and half-written ones."""
-        for path in [*self.folder.glob("bank-*.pt"), *self.folder.glob(".bank-*.tmp")]:
-            if path.name != keep:
-                path.unlink()
-
-    def restore(self, state: StreamState) -> None:
-        """Cut every log and the store back to what `state` committed."""
-        self.store.truncate(state.problems_done)
-        _truncate_jsonl(self.metrics, state.problems_done)
-        _truncate_jsonl(self.cycles, state.updates_done)
-        _truncate_jsonl(self.forgetting, state.forgetting_done)
-        _truncate_jsonl(self.plans, state.cumulative_solved)
-        _keep_cycles_below(self.curves, state.updates_done)
-        self.drop_old_banks(state.bank_file)
-
-    def committed_curves(self) -> list[dict[str, Any]]:
-        """The fit curves of the committed updates (what the file has of them: a run begun
-        before curves were kept has none of its earlier updates')."""
-        return complete_records(self.curves)
-
-
-def read_state(path: Path) -> StreamState:
-    """A saved state.json; a garbage or foreign one is a ConfigError naming the file."""
-    try:
-        fields = json.loads(path.read_text())
-    except (OSError, ValueError) as exc:
-        raise ConfigError(f"resume=true: {path} is not readable JSON (a corrupt state)") from exc
-    names = set(StreamState.__dataclass_fields__)
-    if not isinstance(fields, dict) or set(fields) != names:
-        raise ConfigError(f"resume=true: {path} is not a lifelong stream state")
-    state = StreamState(**fields)
-    counters = [getattr(state, n) for n in ("problems_done", "updates_done", "forgetting_done")]
-    counters += [state.cumulative_samples, state.cumulative_solved]
-    if not all(isinstance(c, int) and not isinstance(c, bool) and c >= 0 for c in counters):
-        raise ConfigError(f"resume=true: {path} holds counters that are not counts")
-    if not isinstance(state.extra, dict) or not isinstance(state.bank_file, str | None):
-        raise ConfigError(f"resume=true: {path} is not a lifelong stream state")
-    return state
-
-
-def complete_records(path: Path) -> list[dict[str, Any]]:
-    """The complete JSON lines of a log, up to the first torn or unreadable one."""
-    if not path.exists():
-        return []
-    out = []
-    for line in path.read_text().splitlines(keepends=True):
-        try:
-            record = json.loads(line) if line.endswith("\n") else None
-        except ValueError:
-            record = None
-        if not isinstance(record, dict):
-            break
-        out.append(record)
-    return out
-
-
 def check_resume(cfg: DictConfig, run_dir: Path) -> None:
     """Everything a resume continues from is there and agrees; else one line naming it.
 
@@ -408,34 +281,6 @@ def check_resume(cfg: DictConfig, run_dir: Path) -> None:
             f"resume=true: the domain configs differ from those in {domains}: a resumed run "
             "plans in the worlds it started with (start a new run instead)"
         )
-
-
-def _truncate_jsonl(path: Path, keep: int) -> None:
-    """Keep the first `keep` complete lines of a JSON-lines file (a torn last line goes)."""
-    if not path.exists():
-        return
-    lines = [ln for ln in path.read_text().splitlines(keepends=True) if ln.endswith("\n")]
-    if len(lines) != keep or path.stat().st_size != sum(len(ln) for ln in lines):
-        with path.open("w") as f:
-            f.writelines(lines[:keep])
-
-
-def _keep_cycles_below(path: Path, cycles: int) -> None:
-    """Keep the complete lines of a per-update log whose `cycle` is below `cycles`."""
-    if not path.exists():
-        return
-    kept = [r for r in complete_records(path) if r.get("cycle", cycles) < cycles]
-    text = "".join(json.dumps(r, sort_keys=True) + "\n" for r in kept)
-    if path.read_text() != text:
-        with atomic_path(path) as tmp:
-            tmp.write_text(text)
-
-
-def _append_jsonl(path: Path, record: dict[str, Any]) -> None:
-    with path.open("a") as f:
-        f.write(json.dumps(record, sort_keys=True) + "\n")
-        f.flush()
-        os.fsync(f.fileno())
 
 
 # ----- running ----------------------------------------------------------------------------
@@ -559,7 +404,7 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
     data = workspace.store.load(0, state.problems_done)
     ledger = ledger_of(life, state)
     logger = build_logger(cfg, ctx.run_dir)
-    for record in _read_jsonl(workspace.metrics):  # a resumed run's curves start complete
+    for record in read_jsonl_lines(workspace.metrics):  # a resumed run's curves start complete
         logger.log(record, step=record["index"])
     for update in workspace.committed_curves():
         log_fit_curves(logger, update["curves"], update["cycle"])
@@ -630,10 +475,10 @@ def _plan_cycle(
             "cumulative_solved": state.cumulative_solved,
             **run.ctx.identity,
         }
-        _append_jsonl(workspace.metrics, record)
+        append_jsonl(workspace.metrics, record)
         fault_point(f"metrics:{outcome.index}")
         if outcome.plan is not None:
-            _append_jsonl(workspace.plans, stream_plan(run, outcome.plan, cycle))
+            append_jsonl(workspace.plans, stream_plan(run, outcome.plan, cycle))
             fault_point(f"plan:{outcome.index}")
         logger.log(record, step=outcome.index)
         state.problems_done = outcome.index + 1
@@ -715,7 +560,7 @@ def _update(
     bank_file = workspace.save_bank(bank, cycle + 1) if run.learns else None
     fault_point(f"bank-saved:{cycle}")
     curves = fit_curves(reports)
-    _append_jsonl(workspace.curves, {"cycle": cycle, "curves": curves})
+    append_jsonl(workspace.curves, {"cycle": cycle, "curves": curves})
     record = {
         "cycle": cycle,
         "after_problem": indices.stop - 1,
@@ -729,7 +574,7 @@ def _update(
         "train_s": seconds,
         **run.ctx.identity,
     }
-    _append_jsonl(workspace.cycles, record)
+    append_jsonl(workspace.cycles, record)
     fault_point(f"cycle-logged:{cycle}")
     state.updates_done = cycle + 1
     state.train_s += seconds
@@ -791,7 +636,7 @@ def _forgetting(
             workers=int(run.cfg.lifelong.workers),
         )
         summary = summarize([o.record for o in outcomes])
-        _append_jsonl(
+        append_jsonl(
             workspace.forgetting,
             {
                 "after_block": block,
@@ -807,122 +652,3 @@ def _forgetting(
         )
         state.forgetting_done += 1
         workspace.save_state(state)
-
-
-def _read_jsonl(path: Path) -> list[dict[str, Any]]:
-    if not path.exists():
-        return []
-    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
-
-
-# ----- outputs ----------------------------------------------------------------------------
-def write_outputs(run: Lifelong, state: StreamState) -> dict[str, Any]:
-    """summary.json, lifelong.png and (with forgetting_eval) forgetting.md."""
-    workspace, stream, ctx = run.workspace, run.stream, run.ctx
-    records = _read_jsonl(workspace.metrics)
-    cycles = _read_jsonl(workspace.cycles)
-    per_domain = {}
-    for name in stream.names:
-        rows = [r for r in records if r["domain"] == name]
-        if rows:
-            per_domain[name] = summarize(rows)
-    summary = {
-        "experiment": "lifelong",
-        "method": method_label(ctx.choices, _features_node(run.cfg)),
-        "sampler": ctx.choices.get("sampler"),
-        "strategy": ctx.choices.get("strategy"),
-        "domain_order": [stream.names[i] for i in stream.order],
-        "problems_per_domain": stream.problems_per_domain,
-        "update_every": stream.update_every,
-        # wall_time_s: planning and updates on the wall clock (with workers, planning_time_s
-        # sums the workers' problem times instead)
-        **summarize(records, state.planning_wall_s + state.train_s),
-        "domains": per_domain,
-        "total_train_s": state.train_s,
-        "total_planning_s": state.planning_s,
-        "planning_wall_s": state.planning_wall_s,
-        "num_updates": len(cycles),
-        "gradient_steps": sum(c["gradient_steps"] for c in cycles),
-        **ctx.identity,
-    }
-    forgetting = _read_jsonl(workspace.forgetting)
-    if forgetting:
-        table = forgetting_table(forgetting)
-        (ctx.run_dir / "forgetting.md").write_text(table + "\n")
-        summary["forgetting"] = forgetting_summary(forgetting)
-    write_json_atomic(ctx.run_dir / "summary.json", summary)
-    from tamp_ll.analysis.lifelong import plot_run
-
-    plot_run(
-        records,
-        [stream.names[i] for i in stream.order],
-        ctx.run_dir / "lifelong.png",
-        title=f"{summary['method']}, seed {ctx.seed}",
-    )
-    log.info(
-        "lifelong %s: solved %d of %d, %d samples, train %.0f s, planning %.0f s",
-        summary["method"],
-        summary["num_solved"],
-        summary["num_problems"],
-        summary["total_samples"],
-        state.train_s,
-        state.planning_s,
-    )
-    log.info("%s", outputs_line(ctx.run_dir, OUTPUTS))
-    return summary
-
-
-def _features_node(cfg: DictConfig) -> Any:
-    """The resolved `features` config node, if the run has one."""
-    node = cfg.get("features")
-    return None if node is None else OmegaConf.to_container(node, resolve=True)
-
-
-def method_label(choices: dict[str, str], features: Any = None) -> str:
-    """`sampler+strategy` (uniform learns nothing: just `uniform`), with ` [scene]` under a
-    feature group other than the paper's (` [scene[summary=occupancy]]` with settings:
-    `features` is the resolved `features` config node, else the group's choice is used)."""
-    sampler = choices.get("sampler", "sampler")
-    weighting = choices.get("sampler/weighting")
-    if weighting and weighting != "geometric":
-        sampler = f"{sampler}@{weighting}"
-    if sampler in ("uniform", "handcrafted"):
-        return sampler
-    method = f"{sampler}+{choices.get('strategy', 'strategy')}"
-    group = choices.get("features", DEFAULT_FEATURES) if features is None else features
-    return method + features_suffix(features_label(group))
-
-
-def forgetting_summary(lines: list[dict[str, Any]]) -> dict[str, Any]:
-    """Per domain: samples per problem right after its block and at the end of the stream."""
-    last_block = max(line["after_block"] for line in lines)
-    out = {}
-    for line in lines:
-        name = line["eval_domain"]
-        entry = out.setdefault(name, {})
-        if line["after_domain"] == name:
-            entry["after_learning"] = line["samples_per_problem"]
-            entry["solve_rate_after_learning"] = line["solve_rate"]
-        if line["after_block"] == last_block:
-            entry["at_end"] = line["samples_per_problem"]
-            entry["solve_rate_at_end"] = line["solve_rate"]
-    return out
-
-
-def forgetting_table(lines: list[dict[str, Any]]) -> str:
-    """Markdown: samples per held-out problem right after learning a domain and at the end."""
-    rows = [
-        "| domain | right after its block | at the end | change | solved after / at end |",
-        "|---|---:|---:|---:|---:|",
-    ]
-    for name, entry in forgetting_summary(lines).items():
-        after, end = entry.get("after_learning"), entry.get("at_end")
-        change = "-" if after is None or end is None else f"{(end - after) / after:+.0%}"
-        rate_after = entry.get("solve_rate_after_learning", 0.0)
-        rates = f"{rate_after:.0%} / {entry.get('solve_rate_at_end', 0.0):.0%}"
-        rows.append(
-            f"| {name} | {after:,.0f} | {end:,.0f} | {change} | {rates} |"
-            if after is not None and end is not None
-            else f"| {name} | - | - | - | {rates} |"
-        )
-    return "\n".join(rows)

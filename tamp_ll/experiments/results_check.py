@@ -32,7 +32,7 @@ from typing import Any
 from omegaconf import OmegaConf
 
 from tamp_ll.analysis.cli import BadInput, OneLineParser, refuse
-from tamp_ll.analysis.results import Job, discover, read_jsonl
+from tamp_ll.analysis.results import Job, discover, job_dirs, read_jsonl
 
 RESULTS = Path("docs/results")
 DEFAULT_PREFIX = 3  # problems per job (lifelong) or per domain (offline): seconds each
@@ -216,7 +216,10 @@ def main(argv: Sequence[str] | None = None) -> None:
     started, planner, checks = time.perf_counter(), Planner(), []
     try:
         for study in args.studies or known:
-            for job in discover(RESULTS / study).jobs:
+            # Each job folder alone: a study may keep two runs of one job on purpose (a
+            # speed comparison before and after a change), which one discovery refuses.
+            jobs = [job for folder in job_dirs(RESULTS / study) for job in discover(folder).jobs]
+            for job in jobs:
                 checks.append(check_job(study, job, args.prefix, planner))
                 c = checks[-1]
                 verdict = "ok" if c.reproduces else "DIFFERS"

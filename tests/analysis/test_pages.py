@@ -206,3 +206,28 @@ def test_an_include_may_keep_only_the_first_tables(tmp_path, monkeypatch):
     pages.main(["v"])
     text = (folder / "README.md").read_text()
     assert "# Re-executed\n\n| a |\n|---|\n| 1 |" in text and "| b |" not in text
+
+
+def test_the_stream_diagnosis_splits_the_loss_on_the_trials_every_bank_ran(tmp_path, monkeypatch):
+    results = tmp_path / "docs/results"
+    for seed, uniform in ((0, 400), (1, 200)):
+        offline_job(results / "d" / f"u{seed}", 50, seed, {"uniform": uniform, "mixture": 200})
+        offline_job(results / "d" / f"s{seed}", 50, seed, {"mixture": 240},
+                    **{"offline.train_from": f"/runs/{seed}"})  # fmt: skip
+    # the stream's bank ran on seed 0 only: every ratio is seed 0's
+    offline_job(results / "d" / "b0", 50, 0, {"mixture": 300},
+                **{"offline.bank_checkpoint": "/runs/0/bank.pt"})  # fmt: skip
+    lifelong_job(results / "l" / "u0", "uniform", 0, [100, 100], [1, 0])
+    lifelong_job(results / "l" / "m0", "mixture+replay", 0, [80, 80], [1, 1])
+    (results / "d" / "page.yaml").write_text(
+        "title: D\ncommand: run\nviews:\n  - {kind: stream_diagnosis, k: 50, "
+        "method: mixture+replay, dirs: [docs/results/d], stream: [docs/results/l]}\n"
+    )
+    monkeypatch.chdir(tmp_path)
+    pages.main(["d"])
+    text = (results / "d" / "README.md").read_text()
+    assert "trials 0; the stream's own ratio (mixture+replay, its own problems" in text
+    assert "the same seeds): 0.80x." in text
+    # 200 / 400, 240 / 400, 300 / 400: data +0.10, schedule +0.15
+    assert "| mixture | 0.50x | 0.60x | 0.75x | +0.10 | +0.15 |" in text
+    assert "| generic | - | - | - | - | - |" in text

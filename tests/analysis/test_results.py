@@ -395,7 +395,7 @@ def test_collect_refuses_a_missing_source_and_an_empty_one(tmp_path, capsys):
 
 
 def test_lifelong_method_labels_name_the_weighting_and_a_non_default_feature_group():
-    from tamp_ll.experiments.lifelong import method_label
+    from tamp_ll.experiments.lifelong_report import method_label
 
     base = {"sampler": "mixture", "strategy": "replay", "sampler/weighting": "geometric"}
     assert method_label({**base, "features": "operator"}) == "mixture+replay"
