@@ -469,9 +469,12 @@ def main(argv: Sequence[str] | None = None) -> None:
     from tamp_ll.config.help import register_help_resolvers
     from tamp_ll.config.schema import register_schemas
 
-    register_schemas()
-    register_help_resolvers()  # read by --help's template (conf/config.yaml)
-    line = parse_command_line(argv)
+    try:  # a signal in these seconds (config classes built, the command line parsed) too
+        register_schemas()
+        register_help_resolvers()  # read by --help's template (conf/config.yaml)
+        line = parse_command_line(argv)
+    except KeyboardInterrupt:
+        exit_interrupted("interrupted before the run started")
     if not line.info_only:
         try:
             _PREFLIGHT = preflight(line)
