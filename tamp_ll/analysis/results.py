@@ -41,7 +41,7 @@ import yaml
 
 from tamp_ll.analysis.cli import BadInput, OneLineParser, check_dirs, check_out_dir, refuse
 from tamp_ll.analysis.methods import DEFAULT_FEATURES, features_label, features_suffix
-from tamp_ll.core.io import json_lines
+from tamp_ll.core.io import gzipped_or_plain, json_lines, read_maybe_gzipped
 
 EXPERIMENTS = ("lifelong", "offline")
 # What a job's folder keeps: its identity and status, and what the aggregators read.
@@ -152,11 +152,9 @@ def config_differences(a: dict[str, Any], b: dict[str, Any]) -> list[str]:
 def read_jsonl(path: Path) -> list[dict[str, Any]]:
     """The records of a JSONL file, or of its collected `<name>.gz` copy (BadInput naming the
     file where it is missing, unreadable, or has a line that is not a JSON object)."""
-    packed = path.with_name(path.name + ".gz")
-    source = packed if not path.exists() and packed.exists() else path
+    source = gzipped_or_plain(path)
     try:
-        data = source.read_bytes()
-        text = (gzip.decompress(data) if source is packed else data).decode()
+        text = read_maybe_gzipped(path)
     except (OSError, EOFError, UnicodeDecodeError) as exc:
         raise BadInput(f"cannot read {source}: {getattr(exc, 'strerror', None) or exc}") from exc
     try:

@@ -3,6 +3,7 @@ closing line that names where a run's outputs went."""
 
 from __future__ import annotations
 
+import gzip
 import json
 import os
 import tempfile
@@ -77,3 +78,17 @@ def json_lines(text: str, source: str | Path) -> list[tuple[int, dict[str, Any]]
             raise ValueError(f"{source} line {number} is not a JSON object")
         out.append((number, record))
     return out
+
+
+def gzipped_or_plain(path: Path) -> Path:
+    """The file, or its `<name>.gz` copy where only that exists (a collected job folder)."""
+    packed = path.with_name(path.name + ".gz")
+    return packed if not path.exists() and packed.exists() else path
+
+
+def read_maybe_gzipped(path: Path) -> str:
+    """The text of `gzipped_or_plain(path)` (OSError, EOFError or UnicodeDecodeError when
+    it is missing or unreadable)."""
+    source = gzipped_or_plain(path)
+    data = source.read_bytes()
+    return (gzip.decompress(data) if source.suffix == ".gz" else data).decode()

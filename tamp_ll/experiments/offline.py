@@ -23,6 +23,7 @@ from typing import Any
 
 from omegaconf import DictConfig
 
+from tamp_ll.analysis.methods import features_label
 from tamp_ll.core.interfaces import Domain
 from tamp_ll.core.io import outputs_line, write_json_atomic
 from tamp_ll.core.keys import controller_key
@@ -150,8 +151,8 @@ def check_train_from(cfg: DictConfig, domain: Domain) -> None:
         planned = {p["domain"] for p in stream_problems(run_dir)}
     except StreamDataError as exc:
         raise ConfigError(f"bad offline.train_from: {exc}") from exc
-    theirs = features_name(record["config"].get("features"))
-    ours = features_name(container(cfg.features) if cfg.get("features") else None)
+    theirs = features_label(record["config"].get("features"))
+    ours = features_label(container(cfg.features) if cfg.get("features") else None)
     if theirs != ours:
         raise ConfigError(
             f"bad offline.train_from: {run_dir} ran under features={theirs}, this run under "
@@ -160,11 +161,6 @@ def check_train_from(cfg: DictConfig, domain: Domain) -> None:
     missing = [name for name, _ in members_of(cfg, domain) if name not in planned]
     if missing:
         raise ConfigError(f"bad offline.train_from: {run_dir} planned no {', '.join(missing)}")
-
-
-def features_name(node: Any) -> str:
-    """A `features` node's group name (`operator` where absent)."""
-    return str((node or {}).get("name", "operator")) if isinstance(node, dict) else str(node)
 
 
 # ----- banks --------------------------------------------------------------------------------

@@ -33,10 +33,10 @@ from omegaconf import OmegaConf
 
 from tamp_ll.analysis.cli import BadInput, OneLineParser, refuse
 from tamp_ll.analysis.results import Job, discover, job_dirs, read_jsonl
+from tamp_ll.experiments.offline import UNIFORM_SAMPLER
 
 RESULTS = Path("docs/results")
 DEFAULT_PREFIX = 3  # problems per job (lifelong) or per domain (offline): seconds each
-PLANAR_BASE = {"_target_": "tamp_ll.samplers.uniform.UniformSampler"}
 HOUSEHOLD_BASE = {"_target_": "tamp_ll.samplers.handcrafted.HandcraftedSampler"}
 
 
@@ -58,7 +58,7 @@ class Check:
 
 def _base_sampler(domain_node: dict[str, Any]) -> dict[str, Any]:
     target = str(domain_node.get("_target_", ""))
-    return HOUSEHOLD_BASE if ".household." in target else PLANAR_BASE
+    return HOUSEHOLD_BASE if ".household." in target else UNIFORM_SAMPLER
 
 
 def _counts(record: dict[str, Any]) -> tuple[int, bool]:
@@ -136,7 +136,7 @@ def _offline(job: Job, cfg: Any, prefix: int, planner: Planner) -> tuple[int, li
             continue
         recipe = PlanRecipe(
             domain=node,
-            sampler=PLANAR_BASE,
+            sampler=UNIFORM_SAMPLER,
             planner=container(cfg.planner),
             torch_threads=cfg.get("torch_threads", 1),
         )

@@ -24,7 +24,6 @@ VerifyConfig (config/schema.py).
 
 from __future__ import annotations
 
-import gzip
 import json
 import logging
 from pathlib import Path
@@ -35,7 +34,13 @@ from omegaconf import DictConfig
 
 from tamp_ll.config.loading import ConfigError, build_domain
 from tamp_ll.core.interfaces import Domain
-from tamp_ll.core.io import json_lines, outputs_line, write_json_atomic
+from tamp_ll.core.io import (
+    gzipped_or_plain,
+    json_lines,
+    outputs_line,
+    read_maybe_gzipped,
+    write_json_atomic,
+)
 from tamp_ll.core.seeding import problem_rngs
 from tamp_ll.core.structs import Object, State, Task, Type
 from tamp_ll.experiments.common import RunContext, positive_float
@@ -211,18 +216,14 @@ def plan_line_problem(entry: Any) -> str | None:
 
 def read_plans(run_dir: Path) -> list[dict[str, Any]]:
     """The stored plans of a run (ConfigError when it stored none, or a line is not a plan)."""
-    path = run_dir / PLANS_FILE
-    packed = run_dir / f"{PLANS_FILE}.gz"  # a job folder collected under docs/results
-    if not path.exists() and packed.exists():
-        path = packed
+    path = gzipped_or_plain(run_dir / PLANS_FILE)  # a collected job folder keeps it gzipped
     if not path.exists():
         raise ConfigError(
             f"verify.run_dir {run_dir} has no {PLANS_FILE} (experiment=solve and "
             "experiment=lifelong write it; runs from before they did store no plans)"
         )
     try:
-        data = path.read_bytes()
-        text = (gzip.decompress(data) if path is packed else data).decode()
+        text = read_maybe_gzipped(run_dir / PLANS_FILE)
     except (OSError, EOFError, UnicodeDecodeError) as exc:
         raise ConfigError(f"cannot read {path}: {getattr(exc, 'strerror', None) or exc}") from exc
     try:
