@@ -19,7 +19,11 @@ SAMPLER_COLORS = {
     "cd_mixture": "tab:purple",
 }
 # Lifelong methods are `<sampler>+<strategy>`; the mixture's strategies get their own shades.
-METHOD_COLORS = {"mixture+finetune": "tab:olive", "mixture+retrain": "tab:cyan"}
+METHOD_COLORS = {
+    "mixture+finetune": "tab:olive",
+    "mixture+retrain": "tab:cyan",
+    "mixture+replay [per-domain models]": "black",
+}
 OTHER_COLOR = "tab:pink"  # a method with no colour of its own (bar charts need one)
 
 

@@ -97,6 +97,7 @@ COUNT_KEYS = ("total_samples", "num_solved", "num_problems", "samplers")
 # before them computed: a job at that value and a job without the key share a label.
 ADDED_SETTINGS: dict[str, Any] = {
     "sampler.proposal_precheck": "auto",  # issue 17; `auto` is off for every planar domain
+    "lifelong.model_scope": "shared",  # issue 32; the paper's sharing
 }
 # Keys free to differ under one label (besides the seed): which samplers an offline job
 # evaluated does not change one sampler's result at its K.

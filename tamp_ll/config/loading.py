@@ -12,6 +12,7 @@ from typing import Any
 from omegaconf import DictConfig, OmegaConf
 
 from tamp_ll.core.interfaces import Domain
+from tamp_ll.core.keys import MODEL_SCOPE_KEY, namespaced
 from tamp_ll.domains.registry import household_domain_options
 
 CONFIG_NAME = "config"
@@ -245,12 +246,16 @@ def build_domain(cfg: DictConfig | dict[str, Any]) -> Domain:
     Given a run's whole config, the domain must compute the run's `features` group: a
     domain without that feature set is a ConfigError.
     """
-    group = None
+    group, scope = None, None
     if isinstance(cfg, DictConfig) and "domain" in cfg:
         domain = instantiate(cfg.domain, "domain")
         group = OmegaConf.select(cfg, f"{FEATURES_GROUP}.name")
     else:
-        domain = instantiate(cfg, "domain")
+        node = dict(cfg) if isinstance(cfg, dict) else OmegaConf.to_container(cfg)
+        scope = node.pop(MODEL_SCOPE_KEY, None)
+        domain = instantiate(node, "domain")
+    if scope is not None:  # this domain's models are its own (lifelong.model_scope=domain)
+        domain.sampler_namespace = namespaced(domain.sampler_namespace, str(scope))
     # A group's settings may follow its name (`scene[k=8,r=2]`).
     if group is not None and group != domain.feature_group.split("[", 1)[0]:
         raise ConfigError(

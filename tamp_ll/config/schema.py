@@ -90,6 +90,10 @@ class LifelongConfig:
     max_other_records: int = 100  # per problem: kept non-positive samples (NSRT negatives)
     forgetting_eval: bool = False  # re-plan held-out problems of old domains after each block
     forgetting_problems: int = 20  # per domain
+    # shared (the paper): one model per key over every domain of the stream, so generic
+    # models pool all domains | domain: each domain's models are its own (generic per
+    # controller and domain, as the offline study's single-domain samplers)
+    model_scope: str = "shared"
 
 
 @dataclass

@@ -3,6 +3,9 @@
 A specialized key names the controller and the types of its objects (`Pick[book]`); a generic
 key names the controller alone (`Pick`) and pools every type. Both carry the domain's
 `sampler_namespace` (`household/Pick`), so unrelated domain families never share a model.
+A domain node may carry `MODEL_SCOPE_KEY` (the lifelong stream's `model_scope=domain`): the
+domain's name is then appended to its namespace (`books/Pick`), so no model is shared with
+another domain of the family.
 """
 
 from __future__ import annotations
@@ -13,6 +16,10 @@ from tamp_ll.core.structs import Controller, GroundOperator
 
 if TYPE_CHECKING:
     from tamp_ll.core.interfaces import Domain
+
+
+# The key of a domain node that scopes its models to it (popped before instantiation).
+MODEL_SCOPE_KEY = "model_scope"
 
 
 def namespaced(namespace: str, key: str) -> str:

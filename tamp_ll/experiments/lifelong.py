@@ -35,10 +35,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from tamp_ll.config.loading import ConfigError, load_option
-from tamp_ll.core.keys import controller_key
+from tamp_ll.core.keys import MODEL_SCOPE_KEY, controller_key
 from tamp_ll.core.seeding import seed_everything
 from tamp_ll.experiments.common import (
     RunContext,
@@ -153,13 +153,20 @@ def check_overrides(overrides: list[str]) -> None:
             )
 
 
+# lifelong.model_scope: shared (the paper) | domain (no model shared across domains)
+MODEL_SCOPES = ("shared", "domain")
+
+
 def stream_domain_node(cfg: DictConfig, name: str) -> dict[str, Any]:
     """The resolved config of one stream domain, computing the run's features (with every
-    `+features.*` setting, which composing the domain by name would drop)."""
+    `+features.*` setting, which composing the domain by name would drop), and scoped to
+    itself under `model_scope=domain`."""
     node = container(load_option("domain", name))
     features = cfg.get("features")
     if features is not None and "features" in node:
         node["features"] = container(features)
+    if OmegaConf.select(cfg, "lifelong.model_scope", default="shared") == "domain":
+        node[MODEL_SCOPE_KEY] = name
     return node
 
 
@@ -181,6 +188,11 @@ def validate(cfg: DictConfig) -> None:
     positive_int(cfg, "lifelong.workers")
     positive_int(cfg, "lifelong.forgetting_problems")
     positive_int(cfg, "lifelong.max_other_records", minimum=0)
+    if life.model_scope not in MODEL_SCOPES:
+        raise ConfigError(
+            f"unknown lifelong.model_scope '{life.model_scope}' "
+            f"(choose from: {', '.join(MODEL_SCOPES)})"
+        )
     if per_domain % every:
         raise ConfigError(
             f"lifelong.problems_per_domain ({per_domain}) must be a multiple of "
@@ -192,7 +204,7 @@ def validate(cfg: DictConfig) -> None:
     for name in names:
         domain = build_domain(stream_domain_node(cfg, name))
         check_task_generation(domain, f"domain {name}")
-        namespaces.add(domain.sampler_namespace)
+        namespaces.add(type(domain).sampler_namespace)  # the family, before any model scope
         sampler = build_sampler(cfg.sampler, domain)
         if isinstance(sampler, LearnedSampler) and sampler.bank is not None:
             raise ConfigError(

@@ -45,7 +45,9 @@ def write_outputs(run: Lifelong, state: StreamState) -> dict[str, Any]:
             per_domain[name] = summarize(rows)
     summary = {
         "experiment": "lifelong",
-        "method": method_label(ctx.choices, features_node(run.cfg)),
+        "method": method_label(
+            ctx.choices, features_node(run.cfg), str(run.cfg.lifelong.model_scope)
+        ),
         "sampler": ctx.choices.get("sampler"),
         "strategy": ctx.choices.get("strategy"),
         "domain_order": [stream.names[i] for i in stream.order],
@@ -95,10 +97,15 @@ def features_node(cfg: DictConfig) -> Any:
     return None if node is None else OmegaConf.to_container(node, resolve=True)
 
 
-def method_label(choices: dict[str, str], features: Any = None) -> str:
+# What a learning method's label gains under lifelong.model_scope=domain.
+PER_DOMAIN_SUFFIX = " [per-domain models]"
+
+
+def method_label(choices: dict[str, str], features: Any = None, model_scope: str = "shared") -> str:
     """`sampler+strategy` (uniform learns nothing: just `uniform`), with ` [scene]` under a
     feature group other than the paper's (` [scene[summary=occupancy]]` with settings:
-    `features` is the resolved `features` config node, else the group's choice is used)."""
+    `features` is the resolved `features` config node, else the group's choice is used), and
+    ` [per-domain models]` under `lifelong.model_scope=domain`."""
     sampler = choices.get("sampler", "sampler")
     weighting = choices.get("sampler/weighting")
     if weighting and weighting != "geometric":
@@ -107,7 +114,8 @@ def method_label(choices: dict[str, str], features: Any = None) -> str:
         return sampler
     method = f"{sampler}+{choices.get('strategy', 'strategy')}"
     group = choices.get("features", DEFAULT_FEATURES) if features is None else features
-    return method + features_suffix(features_label(group))
+    scope = PER_DOMAIN_SUFFIX if model_scope == "domain" else ""
+    return method + features_suffix(features_label(group)) + scope
 
 
 def forgetting_summary(lines: list[dict[str, Any]]) -> dict[str, Any]:

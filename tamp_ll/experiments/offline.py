@@ -151,6 +151,11 @@ def check_train_from(cfg: DictConfig, domain: Domain) -> None:
         planned = {p["domain"] for p in stream_problems(run_dir)}
     except StreamDataError as exc:
         raise ConfigError(f"bad offline.train_from: {exc}") from exc
+    if (record["config"].get("lifelong") or {}).get("model_scope", "shared") != "shared":
+        raise ConfigError(
+            f"bad offline.train_from: {run_dir} ran with lifelong.model_scope=domain, so its "
+            "records carry per-domain model keys the offline study's samplers do not read"
+        )
     theirs = features_label(record["config"].get("features"))
     ours = features_label(container(cfg.features) if cfg.get("features") else None)
     if theirs != ours:

@@ -420,3 +420,33 @@ def test_lifelong_applies_feature_settings_to_every_stream_domain(tmp_path, caps
     code, lines = run_in_process(argv, capsys)
     assert code == 2 and len(lines) == 1 and "neighbors" in lines[0], lines
     assert not run_dir.exists()
+
+
+def test_per_domain_models_leave_a_finished_domain_untouched(tmp_path):
+    """model_scope=domain: every key carries its domain, the label says so, and the books
+    models after boxes' block are bit for bit those of a books-only stream."""
+    both, alone = tmp_path / "both", tmp_path / "alone"
+    run(both, "lifelong.model_scope=domain")
+    run(alone, "lifelong.model_scope=domain", "lifelong.domains=[books]")
+    summary = json.loads((both / "summary.json").read_text())
+    assert summary["method"] == "mixture+replay [per-domain models]"
+    bank, books = final_bank(both), final_bank(alone)
+    keys = {key for kind, key, _ in bank.models() if kind == "generic"}
+    assert keys == {f"{d}/{c}" for d in ("books", "boxes") for c in ("NavigateTo", "Pick", "Place")}
+    kept = {(kind, key): model for kind, key, model in bank.models() if key.startswith("books/")}
+    assert sorted(kept) == sorted((kind, key) for kind, key, _ in books.models())
+    for kind, key, model in books.models():
+        for name, tensor in model.state_dict().items():
+            torch.testing.assert_close(tensor, kept[kind, key].state_dict()[name], rtol=0, atol=0)
+    # the first domain's problems are planned alike: nothing of boxes reaches books
+    assert stable(jsonl(both / "metrics.jsonl"))[:4] == stable(jsonl(alone / "metrics.jsonl"))
+
+
+def test_lifelong_refuses_an_unknown_model_scope(tmp_path, capsys):
+    from tests.experiments.test_bad_input import run_in_process
+
+    run_dir = tmp_path / "never"
+    argv = [*TINY, "lifelong.model_scope=global", f"hydra.run.dir={run_dir}"]
+    code, lines = run_in_process(argv, capsys)
+    assert code == 2 and len(lines) == 1 and "lifelong.model_scope 'global'" in lines[0], lines
+    assert not run_dir.exists()
