@@ -7,6 +7,7 @@ export WANDB_MODE ?= offline
 
 .PHONY: setup run solve test lint format check-install bench calibrate calibrate-household \
 	gallery gallery-household lifelong-small lifelong-small-competence lifelong-small-scene \
+	lifelong-small-per-domain lifelong-paper-per-domain \
 	lifelong-paper lifelong-household lifelong-household-paper-epochs study-small clean \
 	results-collect results-status results-pages results-check
 
@@ -123,6 +124,13 @@ lifelong-small-scene: setup
 		hydra.sweep.dir=$(LIFELONG_DIR)/mixture_scene
 	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
 
+# Models scoped to their domain (issue 32): mixture + replay with no model shared across the
+# stream's domains (lifelong.model_scope=domain), beside the paper's sharing.
+lifelong-small-per-domain: setup
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay \
+		lifelong.model_scope=domain hydra.sweep.dir=$(LIFELONG_DIR)/mixture_per_domain
+	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
+
 # The paper's 2D protocol end to end (lifelong=paper: 2,500 problems, 50 updates, 1,000 / 100
 # epochs): uniform and mixture + replay, one job at a time, each planning and fitting on
 # both cores (lifelong.workers=2). About 35 minutes (uniform) and 55 (mixture) on 2 quiet
@@ -135,6 +143,14 @@ PAPER_SWEEP = $(PY) -m tamp_ll.run -m experiment=lifelong lifelong=paper progres
 lifelong-paper: setup
 	$(PAPER_SWEEP) sampler=uniform hydra.sweep.dir=$(PAPER_DIR)/uniform
 	$(PAPER_SWEEP) sampler=mixture strategy=replay hydra.sweep.dir=$(PAPER_DIR)/mixture
+	$(PY) -m tamp_ll.analysis.lifelong $(PAPER_DIR)
+
+# Issue 32 at the paper's protocol: mixture + replay with models per domain
+# (lifelong.model_scope=domain), both seeds at once, one core each.
+lifelong-paper-per-domain: setup
+	$(PY) -m tamp_ll.run -m experiment=lifelong lifelong=paper progress=false seed=$(PAPER_SEEDS) \
+		hydra/launcher=joblib hydra.launcher.n_jobs=2 sampler=mixture strategy=replay \
+		lifelong.model_scope=domain hydra.sweep.dir=$(PAPER_DIR)/mixture_per_domain
 	$(PY) -m tamp_ll.analysis.lifelong $(PAPER_DIR)
 
 # The household lifelong results: mixture + replay (geometric and competence weightings)

@@ -50,6 +50,10 @@ def check_dirs(paths: Sequence[Path]) -> None:
         raise BadInput(f"no such directory: {', '.join(missing)}")
 
 
+# The files that make a folder one run's directory (written by every experiment).
+JOB_FILES = ("run.json", "summary.json")
+
+
 @dataclass(frozen=True)
 class OutDir:
     """An output directory that passed `check_out_dir`; `create` makes it if it is new."""
@@ -80,6 +84,8 @@ def check_out_dir(path: Path, files: Sequence[str] = (), flag: str = "--out") ->
             raise BadInput(f"{flag} {path} is a file, not a directory")
         if not writable(path):
             raise BadInput(f"{flag} {path} is not writable")
+        if is_run_dir(path):  # a run directory holds one run: no aggregate goes into it
+            raise BadInput(f"{flag} {path} is a run's directory: choose a folder of its own")
         taken = [name for name in files if (path / name).is_dir()]
         if taken:
             raise BadInput(f"{flag} {path}: {', '.join(taken)} is a directory, not a file")
@@ -93,3 +99,22 @@ def check_out_dir(path: Path, files: Sequence[str] = (), flag: str = "--out") ->
     if not writable(parent):
         raise BadInput(f"{flag} {path} cannot be created: {parent} is not writable")
     return OutDir(path, exists=False)
+
+
+def is_run_dir(path: Path) -> bool:
+    """Whether a folder is one run's directory (it holds a JOB_FILES file)."""
+    return any((path / name).is_file() for name in JOB_FILES)
+
+
+def aggregate_out(out: Path | None, first: Path, files: Sequence[str]) -> OutDir | None:
+    """Where an aggregator writes: `--out`, else its first DIR, but never into one run's
+    directory (None: the first DIR is one, so only stdout gets the tables)."""
+    if out is not None:
+        return check_out_dir(out, files)
+    return None if is_run_dir(first) else check_out_dir(first, files)
+
+
+def skipped_line(first: Path, files: Sequence[str]) -> str:
+    """The note of an aggregator that wrote nothing because its first DIR is a run's."""
+    names = ", ".join(files)
+    return f"note: {names} not written: {first} is a run's directory (--out DIR keeps them)"

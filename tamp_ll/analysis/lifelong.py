@@ -25,7 +25,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from tamp_ll.analysis.cli import BadInput, OneLineParser, check_dirs, check_out_dir, refuse
+from tamp_ll.analysis.cli import (
+    BadInput,
+    OneLineParser,
+    aggregate_out,
+    check_dirs,
+    refuse,
+    skipped_line,
+)
 from tamp_ll.analysis.methods import BASELINES, method_color
 from tamp_ll.analysis.results import Discovery, discover, read_jsonl
 from tamp_ll.analysis.stats import matched_ratio, mean_se
@@ -394,12 +401,15 @@ def report(
     return table, found, curves
 
 
+OUTPUT_FILES = ("lifelong.png", "lifelong.md")
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     """Write lifelong.png and lifelong.md into the first directory (or --out)."""
     parser = OneLineParser(description=__doc__.splitlines()[0])
     parser.add_argument("dirs", type=Path, nargs="+", metavar="DIR",
                         help="multirun dirs and docs/results/<study> folders")  # fmt: skip
-    out_help = "default: the first DIR; made if new (its parent must exist)"
+    out_help = "default: the first DIR unless it is a run's; made if new (its parent must exist)"
     parser.add_argument("--out", type=Path, default=None, help=out_help)
     parser.add_argument(
         "--seeds", type=seed_list, default=None, help="comma-separated seeds to keep (default: all)"
@@ -407,17 +417,21 @@ def main(argv: Sequence[str] | None = None) -> None:
     args = parser.parse_args(argv)
     try:
         check_dirs(args.dirs)
-        out = check_out_dir(args.out or args.dirs[0], ("lifelong.png", "lifelong.md"))
+        out = aggregate_out(args.out, args.dirs[0], OUTPUT_FILES)
         table, found, curves = report(args.dirs, args.seeds)
     except ValueError as exc:  # unreadable jobs, mixed configs, runs of different lengths
         refuse(str(exc))
     if found.note():
         print(found.note(), file=sys.stderr)
+    if out is None:
+        print(table)
+        print(skipped_line(args.dirs[0], OUTPUT_FILES), file=sys.stderr)
+        return
     folder = out.create()  # only now: every input was read
     plot_methods(curves, folder / "lifelong.png")
     (folder / "lifelong.md").write_text(table + "\n")
     print(table)
-    print(outputs_line(folder, ("lifelong.png", "lifelong.md")))
+    print(outputs_line(folder, OUTPUT_FILES))
 
 
 if __name__ == "__main__":

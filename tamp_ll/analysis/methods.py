@@ -50,3 +50,32 @@ def features_label(features: Any) -> str:
 def features_suffix(group: str) -> str:
     """What a method's label gains under another feature group: `mixture+replay [scene]`."""
     return "" if group == DEFAULT_FEATURES else f" [{group}]"
+
+
+def _dotted_get(config: Mapping[str, Any], key: str) -> Any:
+    """`config[a][b]` for `a.b`, None where any part is missing."""
+    value: Any = config
+    for part in key.split("."):
+        if not isinstance(value, Mapping) or part not in value:
+            return None
+        value = value[part]
+    return value
+
+
+# Fit settings that change a method's result, and what its label gains away from the paper's
+# value (a job without the key ran at the paper's): `mixture [bf16-mixed] K=50`.
+LABELLED_SETTINGS: dict[str, tuple[Any, str]] = {
+    "trainer.precision": ("32-true", "{}"),
+    "model.holdout_fraction": (0.0, "holdout {}"),
+    "model.early_stopping_patience": (None, "early stopping {}"),
+}
+
+
+def settings_suffix(config: Mapping[str, Any] | None) -> str:
+    """What a label gains for each LABELLED_SETTINGS key away from the paper's value."""
+    parts = []
+    for key, (paper, text) in LABELLED_SETTINGS.items():
+        value = _dotted_get(config or {}, key)
+        if value is not None and value != paper:
+            parts.append(text.format(value))
+    return f" [{', '.join(parts)}]" if parts else ""

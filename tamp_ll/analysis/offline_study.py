@@ -24,7 +24,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from tamp_ll.analysis.cli import BadInput, OneLineParser, check_dirs, check_out_dir, refuse
+from tamp_ll.analysis.cli import (
+    BadInput,
+    OneLineParser,
+    aggregate_out,
+    check_dirs,
+    refuse,
+    skipped_line,
+)
 from tamp_ll.analysis.methods import features_suffix, method_color
 from tamp_ll.analysis.results import Discovery, Result, discover
 from tamp_ll.analysis.stats import matched_ratio, mean_se
@@ -117,6 +124,7 @@ def read_study(source: Path | Sequence[Path] | Discovery) -> dict[str, dict[int,
             continue  # a Discovery of other experiments too
         k, domains = int(summary["num_train_problems"]), sampler_domains(r)
         row = r.name + features_suffix(r.job.features_group) + r.job.data_suffix
+        row += r.job.settings_suffix
         samples = [d["mean_samples_per_attempted"] for d in domains.values()]
         solved = [100.0 * d["solve_rate"] for d in domains.values()]
         per_solved = [d["mean_samples_per_solved"] for d in domains.values()]
@@ -326,27 +334,34 @@ def report(dirs: Sequence[Path]) -> tuple[str, Discovery, dict[str, dict[int, Ce
     return text, found, table
 
 
+OUTPUT_FILES = ("table.md", "samples_vs_K.png")
+
+
 def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     """Write table.md and samples_vs_K.png into the first directory (or --out)."""
     parser = OneLineParser(description=__doc__.splitlines()[0])
     parser.add_argument("dirs", type=Path, nargs="+", metavar="DIR",
                         help="multirun dirs and docs/results/<study> folders")  # fmt: skip
-    out_help = "default: the first DIR; made if new (its parent must exist)"
+    out_help = "default: the first DIR unless it is a run's; made if new (its parent must exist)"
     parser.add_argument("--out", type=Path, default=None, help=out_help)
     args = parser.parse_args(argv)
     try:
         check_dirs(args.dirs)
-        out = check_out_dir(args.out or args.dirs[0], ("table.md", "samples_vs_K.png"))
+        out = aggregate_out(args.out, args.dirs[0], OUTPUT_FILES)
         text, found, table = report(args.dirs)
     except ValueError as exc:  # unreadable jobs, mixed configs under one sampler and K
         refuse(str(exc))
     if found.note():
         print(found.note(), file=sys.stderr)
+    if out is None:
+        print(text)
+        print(skipped_line(args.dirs[0], OUTPUT_FILES), file=sys.stderr)
+        return table
     folder = out.create()  # only now: every input was read
     (folder / "table.md").write_text(text + "\n")
     plot(table, folder / "samples_vs_K.png")
     print(text)
-    print(outputs_line(folder, ("table.md", "samples_vs_K.png")))
+    print(outputs_line(folder, OUTPUT_FILES))
     return table
 
 

@@ -40,7 +40,12 @@ from typing import Any
 import yaml
 
 from tamp_ll.analysis.cli import BadInput, OneLineParser, check_dirs, check_out_dir, refuse
-from tamp_ll.analysis.methods import DEFAULT_FEATURES, features_label, features_suffix
+from tamp_ll.analysis.methods import (
+    DEFAULT_FEATURES,
+    features_label,
+    features_suffix,
+    settings_suffix,
+)
 from tamp_ll.core.io import gzipped_or_plain, json_lines, read_maybe_gzipped
 
 EXPERIMENTS = ("lifelong", "offline")
@@ -98,6 +103,8 @@ COUNT_KEYS = ("total_samples", "num_solved", "num_problems", "samplers")
 ADDED_SETTINGS: dict[str, Any] = {
     "sampler.proposal_precheck": "auto",  # issue 17; `auto` is off for every planar domain
     "lifelong.model_scope": "shared",  # issue 32; the paper's sharing
+    "model.holdout_fraction": 0.0,  # issue 33; no held-out split, the paper's protocol
+    "model.early_stopping_patience": None,
 }
 # Keys free to differ under one label (besides the seed): which samplers an offline job
 # evaluated does not change one sampler's result at its K.
@@ -229,13 +236,19 @@ class Job:
             return " [stream data]"
         return " [given bank]" if offline.get("bank_checkpoint") else ""
 
+    @property
+    def settings_suffix(self) -> str:
+        """What an offline label gains for fit settings away from the paper's
+        (` [bf16-mixed]`; `analysis.methods.settings_suffix`)."""
+        return settings_suffix(self.config)
+
     def results(self) -> list[Result]:
         """The labels this job fills: its method, or each evaluated sampler at its K."""
         if self.experiment == "lifelong":
             method = str(self.summary["method"])
             return [Result(method, method, self.seed, self)]
         k = int(self.summary["num_train_problems"])
-        suffix = features_suffix(self.features_group) + self.data_suffix
+        suffix = features_suffix(self.features_group) + self.data_suffix + self.settings_suffix
         return [
             Result(f"{name}{suffix} K={k}", name, self.seed, self)
             for name in self.summary["samplers"]
@@ -248,7 +261,8 @@ class Job:
         else:
             domain, k = self.summary.get("domain", "domain"), self.summary["num_train_problems"]
             group = "" if self.features_group == DEFAULT_FEATURES else f"_{self.features_group}"
-            data = self.data_suffix.strip(" []").replace(" ", "_")
+            extras = (self.data_suffix + self.settings_suffix).replace("] [", ", ")
+            data = extras.strip(" []").replace(", ", "_").replace(" ", "_")
             label = f"offline_{domain}_k{k}{group}{f'_{data}' if data else ''}"
         slug = "".join(c if c.isalnum() or c in "-." else "_" for c in label.replace("/", "_"))
         return f"{slug}_seed{self.seed}_{(self.job_hash or 'nohash')[:8]}"

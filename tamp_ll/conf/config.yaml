@@ -53,4 +53,4 @@ hydra:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [hydra.run.dir, hydra.sweep.dir, progress]
+        exclude_keys: [hydra.run.dir, hydra.sweep.dir, progress, aux_norm.cache_dir]

@@ -255,6 +255,7 @@ def build_domain(cfg: DictConfig | dict[str, Any]) -> Domain:
         scope = node.pop(MODEL_SCOPE_KEY, None)
         domain = instantiate(node, "domain")
     if scope is not None:  # this domain's models are its own (lifelong.model_scope=domain)
+        domain.model_scope = str(scope)
         domain.sampler_namespace = namespaced(domain.sampler_namespace, str(scope))
     # A group's settings may follow its name (`scene[k=8,r=2]`).
     if group is not None and group != domain.feature_group.split("[", 1)[0]:

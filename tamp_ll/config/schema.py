@@ -123,7 +123,7 @@ class BenchmarkConfig:
     """`experiment=benchmark`: sampling, training and planning speed (docs/performance.md)."""
 
     sections: list[str] = field(
-        default_factory=lambda: ["uniform", "sampling", "training", "side_by_side"]
+        default_factory=lambda: ["uniform", "sampling", "training", "side_by_side", "household"]
     )
     uniform_problems: int = 20  # books problems the uniform sampler plans
     batch_sizes: list[int] = field(default_factory=lambda: [1, 25, 1000])  # candidates per pass
@@ -135,6 +135,12 @@ class BenchmarkConfig:
     side_by_side_eval_problems: int = 20
     side_by_side_repeats: int = 3  # timed runs per sampler, interleaved (the median counts)
     side_by_side_baseline: bool = True  # also the mixture with the 100-step torch sampler
+    # household: the candidate cache at B = 1,000, M = 10 (default batch against auto)
+    # (the cheapest family per problem; its mixture has models for 3 controllers)
+    household_family: str = "boxing_books_up_for_storage"
+    household_train_problems: int = 20  # K, solved by the hand-crafted sampler
+    household_eval_problems: int = 20
+    household_repeats: int = 3  # timed runs per sampler, interleaved (the median counts)
 
 
 @dataclass

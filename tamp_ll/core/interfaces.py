@@ -117,6 +117,9 @@ class Domain(ABC):
     # controllers of unrelated domain families never share a learned model. Empty for the
     # planar pick-and-place suite, whose members share their controllers on purpose.
     sampler_namespace: str = ""
+    # The domain its models are scoped to (lifelong.model_scope=domain; its name was then
+    # appended to `sampler_namespace`), or None: its models are shared with its family.
+    model_scope: str | None = None
     # The `features` group of `features` / `feature_names` (DEFAULT_FEATURE_GROUP unless the
     # domain composes another one).
     feature_group: str = DEFAULT_FEATURE_GROUP

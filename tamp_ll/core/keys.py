@@ -40,3 +40,11 @@ def controller_key(domain: Domain, controller: Controller) -> str:
 def generic_key(domain: Domain, ground_op: GroundOperator) -> str:
     """The controller key of a ground operator."""
     return controller_key(domain, ground_op.controller)
+
+
+def family_namespace(domain: Domain) -> str:
+    """The namespace of the domain's family: its own, less a model scope's suffix."""
+    if domain.model_scope is None:
+        return domain.sampler_namespace
+    family, _, _ = domain.sampler_namespace.rpartition(domain.model_scope)
+    return family.rstrip("/")

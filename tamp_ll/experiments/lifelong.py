@@ -38,7 +38,7 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from tamp_ll.config.loading import ConfigError, load_option
-from tamp_ll.core.keys import MODEL_SCOPE_KEY, controller_key
+from tamp_ll.core.keys import MODEL_SCOPE_KEY, controller_key, family_namespace
 from tamp_ll.core.seeding import seed_everything
 from tamp_ll.experiments.common import (
     RunContext,
@@ -204,7 +204,7 @@ def validate(cfg: DictConfig) -> None:
     for name in names:
         domain = build_domain(stream_domain_node(cfg, name))
         check_task_generation(domain, f"domain {name}")
-        namespaces.add(type(domain).sampler_namespace)  # the family, before any model scope
+        namespaces.add(family_namespace(domain))
         sampler = build_sampler(cfg.sampler, domain)
         if isinstance(sampler, LearnedSampler) and sampler.bank is not None:
             raise ConfigError(

@@ -10,7 +10,12 @@ from typing import TYPE_CHECKING, Any
 
 from omegaconf import DictConfig, OmegaConf
 
-from tamp_ll.analysis.methods import DEFAULT_FEATURES, features_label, features_suffix
+from tamp_ll.analysis.methods import (
+    DEFAULT_FEATURES,
+    features_label,
+    features_suffix,
+    settings_suffix,
+)
 from tamp_ll.core.io import outputs_line, write_json_atomic
 from tamp_ll.experiments.common import summarize
 from tamp_ll.experiments.lifelong_state import StreamState
@@ -46,7 +51,10 @@ def write_outputs(run: Lifelong, state: StreamState) -> dict[str, Any]:
     summary = {
         "experiment": "lifelong",
         "method": method_label(
-            ctx.choices, features_node(run.cfg), str(run.cfg.lifelong.model_scope)
+            ctx.choices,
+            features_node(run.cfg),
+            str(run.cfg.lifelong.model_scope),
+            OmegaConf.to_container(run.cfg, resolve=True),  # type: ignore[arg-type]
         ),
         "sampler": ctx.choices.get("sampler"),
         "strategy": ctx.choices.get("strategy"),
@@ -101,11 +109,17 @@ def features_node(cfg: DictConfig) -> Any:
 PER_DOMAIN_SUFFIX = " [per-domain models]"
 
 
-def method_label(choices: dict[str, str], features: Any = None, model_scope: str = "shared") -> str:
+def method_label(
+    choices: dict[str, str],
+    features: Any = None,
+    model_scope: str = "shared",
+    config: dict[str, Any] | None = None,
+) -> str:
     """`sampler+strategy` (uniform learns nothing: just `uniform`), with ` [scene]` under a
     feature group other than the paper's (` [scene[summary=occupancy]]` with settings:
     `features` is the resolved `features` config node, else the group's choice is used), and
-    ` [per-domain models]` under `lifelong.model_scope=domain`."""
+    ` [per-domain models]` under `lifelong.model_scope=domain`, and the fit settings away
+    from the paper's (`analysis.methods.settings_suffix` of the run's `config`)."""
     sampler = choices.get("sampler", "sampler")
     weighting = choices.get("sampler/weighting")
     if weighting and weighting != "geometric":
@@ -115,7 +129,7 @@ def method_label(choices: dict[str, str], features: Any = None, model_scope: str
     method = f"{sampler}+{choices.get('strategy', 'strategy')}"
     group = choices.get("features", DEFAULT_FEATURES) if features is None else features
     scope = PER_DOMAIN_SUFFIX if model_scope == "domain" else ""
-    return method + features_suffix(features_label(group)) + scope
+    return method + features_suffix(features_label(group)) + scope + settings_suffix(config)
 
 
 def forgetting_summary(lines: list[dict[str, Any]]) -> dict[str, Any]:

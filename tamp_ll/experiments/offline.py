@@ -213,18 +213,25 @@ def _specs(samplers: dict[str, Any], scope: str) -> list[ModelSpec]:
 
 
 def collect(
-    cfg: DictConfig, name: str, node: dict[str, Any], seed: int
+    cfg: DictConfig,
+    name: str,
+    node: dict[str, Any],
+    seed: int,
+    collect_sampler: dict[str, Any] | None = None,
 ) -> tuple[TransitionDataset, dict[str, int]]:
     """The uniform sampler's records on one domain's training stream, until K are solved.
 
+    `collect_sampler` plans them instead (a sampler node: the benchmark's household section
+    collects with the hand-crafted sampler; its cache entries are apart from uniform's).
     Planned in batches over `offline.workers` processes; the data (and the cache's chunks
     and manifest) are the same for any worker count (learning/demonstrations.py).
     """
     off = cfg.offline
     workers = int(off.workers)
+    sampler = UNIFORM_SAMPLER if collect_sampler is None else collect_sampler
     recipe = PlanRecipe(
         domain=node,
-        sampler=UNIFORM_SAMPLER,
+        sampler=sampler,
         planner=container(cfg.planner),
         record_transitions=True,
         include_failures=bool(off.include_failures),
@@ -243,6 +250,8 @@ def collect(
         "include_failures": bool(off.include_failures),
         "max_other_records": off.max_other_records,
         "seed": seed,
+        # Only another collector is named, so the uniform caches keep their keys.
+        **({"sampler": sampler} if sampler != UNIFORM_SAMPLER else {}),
     }
     digest = hashlib.sha256(json.dumps(meta, sort_keys=True).encode()).hexdigest()[:10]
     folder = Path(str(cfg.aux_norm.cache_dir)) / "demonstrations" / f"{meta['domain']}-{digest}"
@@ -254,7 +263,8 @@ def collect(
         data, stats = _collect_uncached(plan, num_train, max_attempts, workers)
     if stats.num_solved < num_train:
         raise ConfigError(
-            f"the uniform sampler solved {stats.num_solved} of {stats.num_attempted} {name} "
+            f"the {'uniform' if collect_sampler is None else 'collecting'} sampler solved "
+            f"{stats.num_solved} of {stats.num_attempted} {name} "
             f"training problems, fewer than offline.num_train_problems={num_train}; raise "
             "offline.max_train_attempts"
         )
@@ -285,8 +295,11 @@ def train_banks(
     run_dir: Path,
     summary: dict[str, Any],
     logger: RunLogger | None = None,
+    collect_sampler: dict[str, Any] | None = None,
 ) -> dict[str, ModelBank]:
     """Collect each domain's data, then fit the banks its samplers need (then save them).
+
+    The data are the uniform sampler's, or `collect_sampler`'s (a sampler node; `collect`).
 
     Every fit of the study (each domain's, and a suite's cross-domain generic models) runs in
     one pool of `offline.workers` processes, longest first, so no worker idles at the end of
@@ -315,7 +328,7 @@ def train_banks(
         if cfg.offline.get("train_from"):
             data, stats = stream_training_data(Path(str(cfg.offline.train_from)), name)
         else:
-            data, stats = collect(cfg, name, node, seed)
+            data, stats = collect(cfg, name, node, seed, collect_sampler)
         collect_s = time.perf_counter() - t0
         pooled.extend(data)
         controllers = {controller_key(domain, c): c for c in domain.controllers}

@@ -16,13 +16,17 @@ from tamp_ll.learning.strategies import RetrainStrategy, UpdateStrategy
 from tamp_ll.models.bank import ControllerSchema, ModelBank, ModelSpec
 from tamp_ll.models.config import TrainerSettings
 from tamp_ll.models.diffusion import DiffusionModel
-from tamp_ll.models.fitting import recording_losses, seeded_init
+from tamp_ll.models.fitting import Holdout, recording_losses, seeded_init
 from tamp_ll.models.nsrt import NSRTModel
 
 Arrays = dict[str, np.ndarray]
 SCRATCH = RetrainStrategy()  # offline fits: fresh models on all data
 # The loss curve of each `fit_module` call of a model's fit, by family, in call order.
-CURVE_NAMES = {"diffusion": ("loss",), "nsrt": ("regressor_loss", "classifier_loss")}
+HOLDOUT_CURVE = "holdout_loss"  # a diffusion fit's held-out loss per epoch, after its loss
+CURVE_NAMES = {
+    "diffusion": ("loss", HOLDOUT_CURVE),
+    "nsrt": ("regressor_loss", "classifier_loss"),
+}
 
 
 @dataclass(frozen=True)
@@ -36,21 +40,27 @@ class ModelUpdate:
     epochs: int
     steps: int
     seconds: float
-    # curve name -> mean training loss per epoch (NSRT: regressor, then classifier if fitted)
+    # curve name -> mean loss per epoch (NSRT: regressor, then classifier if fitted; with a
+    # held-out split, `holdout_loss` after the training curve)
     curves: dict[str, list[float]] = field(default_factory=dict)
+    holdout_records: int = 0  # rows held out of this fit (model.holdout_fraction)
 
     def losses(self) -> dict[str, float]:
-        """Each curve's first and final epoch loss, as `<curve>_first` / `<curve>_final`."""
+        """Each curve's first and final epoch loss, as `<curve>_first` / `<curve>_final`, and
+        the held-out curve's best as `holdout_loss_best`."""
         out = {}
         for name, curve in self.curves.items():
             if curve:
                 out[f"{name}_first"], out[f"{name}_final"] = curve[0], curve[-1]
+        if self.curves.get(HOLDOUT_CURVE):
+            out[f"{HOLDOUT_CURVE}_best"] = min(self.curves[HOLDOUT_CURVE])
         return out
 
     def entry(self) -> dict[str, Any]:
         """The `cycles.jsonl` entry: counts, timing and the first / final losses (the whole
-        curves go to the run's logger)."""
-        fields = {k: v for k, v in self.__dict__.items() if k != "curves"}
+        curves go to the run's logger); `holdout_records` only with a held-out split."""
+        skip = ("curves",) if self.holdout_records else ("curves", "holdout_records")
+        fields = {k: v for k, v in self.__dict__.items() if k not in skip}
         return {**fields, **self.losses()}
 
 
@@ -192,6 +202,7 @@ class _FitJob:
     expected_steps: int  # gradient steps the fit will take (its cost, for dispatch order)
     curve_names: tuple[str, ...]  # CURVE_NAMES of the model's family
     prepare_s: float = 0.0
+    fit_kwargs: dict[str, Any] = field(default_factory=dict)  # e.g. the fit's `holdout`
 
 
 def _run_fit(job: _FitJob, trainer: TrainerSettings | None, torch_threads: int) -> Fitted:
@@ -202,7 +213,7 @@ def _run_fit(job: _FitJob, trainer: TrainerSettings | None, torch_threads: int) 
     torch.set_num_threads(torch_threads)
     start = time.perf_counter()
     with recording_losses() as curves:
-        steps = job.model.fit(*job.fit_args, trainer)
+        steps = job.model.fit(*job.fit_args, trainer, **job.fit_kwargs)
     seconds = time.perf_counter() - start
     # NSRT without negatives fits no classifier: fewer curves than names
     return Fitted(job.model, steps, seconds, dict(zip(job.curve_names, curves, strict=False)))
@@ -271,6 +282,35 @@ class _Plan:
     fresh: bool
     new: Arrays
     old: Arrays | None  # None: no old data in this update
+    new_ids: np.ndarray | None = None  # stable row ids (with a held-out split only)
+    old_ids: np.ndarray | None = None
+
+
+def _mix64(values: np.ndarray) -> np.ndarray:
+    """SplitMix64's finalizer: a bijective scramble of uint64 values."""
+    values = (values ^ (values >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    values = (values ^ (values >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    return values ^ (values >> np.uint64(31))
+
+
+def holdout_rows(ids: np.ndarray, fraction: float, seed: int) -> np.ndarray:
+    """Which rows (one row of stable integer ids each) are held out: a hash of (seed, id)
+    below `fraction`, so a row is held out of every fit of a run alike, whatever the update."""
+    hashed = np.full(len(ids), np.uint64(seed & 0xFFFFFFFFFFFFFFFF), dtype=np.uint64)
+    with np.errstate(over="ignore"):
+        for column in np.asarray(ids, dtype=np.int64).T:
+            hashed = _mix64(hashed ^ column.astype(np.uint64))
+    return (hashed >> np.uint64(11)).astype(np.float64) / float(2**53) < fraction
+
+
+def _split(rows: Arrays | None, ids: np.ndarray | None, fraction: float, seed: int):
+    """(training rows, held-out rows) of one set; a set the split would empty keeps all."""
+    if rows is None or ids is None or fraction <= 0:
+        return rows, None
+    held = holdout_rows(ids, fraction, seed)
+    if not held.any() or held.all():
+        return rows, None
+    return _rows(rows, np.flatnonzero(~held)), _rows(rows, np.flatnonzero(held))
 
 
 def _plan(
@@ -281,21 +321,27 @@ def _plan(
     old: TransitionDataset | None,
     strategy: UpdateStrategy,
     positives: str,
+    with_ids: bool = False,
 ) -> _Plan:
-    """A new model is fitted from scratch on everything; an existing one per the strategy."""
+    """A new model is fitted from scratch on everything; an existing one per the strategy.
+    `with_ids`: the rows' stable ids come too (for a held-out split)."""
     new_rows = _select(new, spec, key, positives)
     assert new_rows is not None
     old_rows = _select(old, spec, key, positives)
-    if bank.get(spec.kind, key) is None:
-        return _Plan(True, new_rows, old_rows)
-    if old_rows is not None and strategy.uses_old:
+    new_ids = _row_ids(new, spec, key, positives) if with_ids else None
+    old_ids = None
+    if old_rows is not None and (with_ids or bank.get(spec.kind, key) is not None):
         assert old is not None
-        ids = _row_ids(old, spec, key, positives)
-        index = strategy.old_rows(ids, bank.seed, f"{spec.kind}:{key}")
-        old_rows = _rows(old_rows, index)
+        old_ids = _row_ids(old, spec, key, positives)
+    if bank.get(spec.kind, key) is None:
+        return _Plan(True, new_rows, old_rows, new_ids, old_ids)
+    if old_rows is not None and strategy.uses_old:
+        assert old_ids is not None
+        index = strategy.old_rows(old_ids, bank.seed, f"{spec.kind}:{key}")
+        old_rows, old_ids = _rows(old_rows, index), old_ids[index]
     else:
-        old_rows = None
-    return _Plan(not strategy.warm_start, new_rows, old_rows)
+        old_rows, old_ids = None, None
+    return _Plan(not strategy.warm_start, new_rows, old_rows, new_ids, old_ids)
 
 
 def _fit_seed(bank: ModelBank, kind: str, key: str, salt: str) -> int:
@@ -318,7 +364,13 @@ def _prepare_diffusion(
     salt: str,
 ) -> _FitJob:
     kind, config = spec.kind, bank.config
-    plan = _plan(bank, spec, key, new, old, strategy, positives)
+    fraction = float(config.holdout_fraction)
+    plan = _plan(bank, spec, key, new, old, strategy, positives, with_ids=fraction > 0)
+    # The held-out rows leave the fit's data before anything is fitted to it (ranges too).
+    train_new, held_new = _split(plan.new, plan.new_ids, fraction, bank.seed)
+    train_old, held_old = _split(plan.old, plan.old_ids, fraction, bank.seed)
+    held = [r for r in (held_old, held_new) if r is not None]
+    plan = replace(plan, new=train_new, old=train_old)
     seed = _fit_seed(bank, kind, key, salt)
     model = bank.get(kind, key)
     if plan.fresh:
@@ -352,15 +404,24 @@ def _prepare_diffusion(
             tensors(plan.new), tensors(plan.old), config.batch_size, seed
         )
         epochs = strategy.epochs(config.epochs, config.replay_epochs)
+    holdout = None
+    if held:
+        rows = _merge(*held)
+        # The held-out loss's step draws and noise: fixed per model and run, not per update.
+        holdout = Holdout(tensors(rows), bank.model_seed(kind, key), config.early_stopping_patience)
+    report = ModelUpdate(
+        f"{kind}:{key}", plan.fresh, _num(plan.new), _num(plan.old), epochs, 0, 0.0
+    )
     return _FitJob(
         kind,
         key,
         model,
         (datamodule, epochs, seed),
-        ModelUpdate(f"{kind}:{key}", plan.fresh, _num(plan.new), _num(plan.old), epochs, 0, 0.0),
+        replace(report, holdout_records=sum(_num(r) for r in held)),
         _num(plan.new) + _num(_select(old, spec, key, positives)),
         epochs * _loader_steps(datamodule),
         CURVE_NAMES["diffusion"],
+        fit_kwargs={"holdout": holdout} if holdout is not None else {},
     )
 
 

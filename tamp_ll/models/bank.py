@@ -233,8 +233,7 @@ class ModelBank:
         keys = {controller_key(domain, c): c for c in domain.controllers}
         # A domain scoped to its own models (lifelong.model_scope=domain) shares none with
         # the stream's earlier domains until its first update.
-        scoped = domain.sampler_namespace != type(domain).sampler_namespace
-        if not scoped and not set(keys) & set(self.schemas):
+        if domain.model_scope is None and not set(keys) & set(self.schemas):
             raise CheckpointError(
                 f"the bank was fitted on {', '.join(sorted(self.domains))} "
                 f"(controllers {', '.join(sorted(self.schemas))}), which share no controller "

@@ -23,6 +23,7 @@ TRAINER_PRECISIONS = ("32-true", "bf16-mixed", "16-mixed", "bf16-true", "64-true
 PLAIN_PRECISIONS = ("32-true", "bf16-mixed")
 SAMPLING_BACKENDS = ("numpy", "torch")  # the float32 NumPy pass, or the torch reference
 DEFAULT_SAMPLING_STEPS = 10  # k: the reverse steps of a draw (chosen in docs/performance.md)
+MAX_HOLDOUT_FRACTION = 0.5  # a held-out split larger than this leaves too little to train on
 
 
 def _cuda_available() -> bool:
@@ -48,6 +49,12 @@ class DiffusionConfig:
     aux_loss_weight: float = 1.0
     time_embedding_dim: int | None = None  # None: the feature dimension (at least 8)
     candidate_batch_size: int = 25
+    # A held-out split (0: none, the paper's): each fit trains on the other rows and records
+    # its held-out loss every epoch; a row is held out by its stable id, in every update alike.
+    holdout_fraction: float = 0.0
+    # With a held-out split: stop a fit after this many epochs without a better held-out
+    # loss and keep its best epoch's weights (null: every epoch runs, the paper's protocol).
+    early_stopping_patience: int | None = None
     # Sampling (run-time settings, not part of the trained network; docs/performance.md):
     sampling_steps: int | None = None  # k <= T strided steps; null: DEFAULT_SAMPLING_STEPS (<= T)
     sampling_eta: float = 1.0  # DDIM eta: 1 the DDPM posterior (k = T: ancestral), 0 deterministic
@@ -83,6 +90,28 @@ class DiffusionConfig:
             )
         if not math.isfinite(self.aux_loss_weight) or self.aux_loss_weight < 0:
             raise ValueError(f"model.aux_loss_weight must be >= 0, got {self.aux_loss_weight}")
+        fraction = self.holdout_fraction
+        if (
+            isinstance(fraction, bool)
+            or not isinstance(fraction, int | float)
+            or not 0.0 <= fraction <= MAX_HOLDOUT_FRACTION
+        ):
+            raise ValueError(
+                f"model.holdout_fraction must be a number in [0, {MAX_HOLDOUT_FRACTION}], "
+                f"got {fraction!r}"
+            )
+        patience = self.early_stopping_patience
+        if patience is not None:
+            if not isinstance(patience, int) or isinstance(patience, bool) or patience <= 0:
+                raise ValueError(
+                    f"model.early_stopping_patience must be a positive integer or null, "
+                    f"got {patience!r}"
+                )
+            if fraction == 0:
+                raise ValueError(
+                    "model.early_stopping_patience needs a held-out split: set "
+                    "model.holdout_fraction > 0"
+                )
         k = self.sampling_steps
         if k is not None and (
             not isinstance(k, int) or isinstance(k, bool) or not 1 <= k <= self.num_diffusion_steps

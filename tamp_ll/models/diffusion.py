@@ -11,7 +11,7 @@ import torch
 from torch import nn
 
 from tamp_ll.models.config import DiffusionConfig, TrainerSettings
-from tamp_ll.models.fitting import Batch, fit_module
+from tamp_ll.models.fitting import Batch, Holdout, fit_module
 from tamp_ll.models.sampling import (
     SAMPLING_FIELDS,
     NumpyDenoiser,
@@ -166,11 +166,17 @@ class DiffusionModel(WarmStartedModule):
         return as_tensor(box_to_unit(phi, self.param_low.numpy(), self.param_high.numpy()))
 
     def fit(
-        self, datamodule: Any, epochs: int, seed: int, trainer: TrainerSettings | None = None
+        self,
+        datamodule: Any,
+        epochs: int,
+        seed: int,
+        trainer: TrainerSettings | None = None,
+        holdout: Holdout | None = None,
     ) -> int:
-        """Train on a DataModule's pre-batched tensors; returns the gradient steps taken."""
+        """Train on a DataModule's pre-batched tensors (scoring `holdout` after each epoch);
+        returns the gradient steps taken."""
         self.train()
-        steps = fit_module(self, datamodule, epochs, seed, trainer)
+        steps = fit_module(self, datamodule, epochs, seed, trainer, holdout)
         self.is_fitted.fill_(True)
         self.eval()
         return steps

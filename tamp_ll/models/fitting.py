@@ -7,8 +7,13 @@ tensors avoids a per-sample DataLoader, which doubles the step time on a CPU.
 Inside `recording_losses()` every fit also records its mean training loss per epoch (the loss
 each step optimizes, both parts summed under replay), the same under both loops. The step
 losses are summed on their device and read back once per fit: a per-step `.item()` or
-`self.log` would cost a host sync, or Lightning's logging machinery, at every step. No fit
-keeps a held-out split, so there is no held-out loss to record.
+`self.log` would cost a host sync, or Lightning's logging machinery, at every step.
+
+Given a `Holdout` (`model.holdout_fraction` > 0), a fit also scores its held-out rows after
+every epoch, with the same step draws and noise each time (a fixed seed, outside the
+training generator, so the weights are those of a fit that scores nothing), records that
+curve after the training one, and with a patience stops once that many epochs passed
+without a better held-out loss, keeping the best epoch's weights.
 """
 
 from __future__ import annotations
@@ -20,6 +25,7 @@ import signal
 import warnings
 from collections.abc import Callable, Iterator, Sequence
 from contextvars import ContextVar
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 import torch
@@ -139,6 +145,60 @@ class EpochLosses:
         return torch.stack(self.means).tolist() if self.means else []
 
 
+@dataclass(frozen=True)
+class Holdout:
+    """A fit's held-out rows (one tensor set, as a training part) and its patience (None:
+    the held-out loss is recorded, every epoch runs)."""
+
+    tensors: Tensors
+    seed: int
+    patience: int | None = None
+
+
+HOLDOUT_CHUNK = 4096  # held-out rows scored per forward pass (bounds the memory)
+
+
+def holdout_loss(module: torch.nn.Module, holdout: Holdout) -> float:
+    """The mean training loss over the held-out rows, at fixed step draws and noise."""
+    rows = check_rows(holdout.tensors)
+    total = 0.0
+    with torch.no_grad(), torch.random.fork_rng(devices=[]):
+        torch.manual_seed(holdout.seed)
+        for start in range(0, rows, HOLDOUT_CHUNK):
+            part = tuple(t[start : start + HOLDOUT_CHUNK] for t in holdout.tensors)
+            loss = module.training_step((part,), 0)  # type: ignore[operator]
+            total += float(loss) * part[0].shape[0]
+    return total / rows
+
+
+class HoldoutTracker:
+    """Scores the held-out rows after each epoch; says when to stop; keeps the best weights."""
+
+    def __init__(self, module: torch.nn.Module, holdout: Holdout) -> None:
+        self.module, self.holdout = module, holdout
+        self.curve: list[float] = []
+        self.best_epoch = -1
+        self.best_state: dict[str, torch.Tensor] | None = None
+
+    def after_epoch(self) -> bool:
+        """Score this epoch; True when the patience has run out."""
+        loss = holdout_loss(self.module, self.holdout)
+        self.curve.append(loss)
+        epoch = len(self.curve) - 1
+        if self.best_epoch < 0 or loss < self.curve[self.best_epoch]:
+            self.best_epoch = epoch
+            if self.holdout.patience is not None:
+                state = self.module.state_dict()
+                self.best_state = {k: v.detach().clone() for k, v in state.items()}
+        patience = self.holdout.patience
+        return patience is not None and epoch - self.best_epoch >= patience
+
+    def finish(self) -> None:
+        """With a patience: back to the best epoch's weights."""
+        if self.best_state is not None:
+            self.module.load_state_dict(self.best_state)
+
+
 @contextlib.contextmanager
 def recording_losses() -> Iterator[list[list[float]]]:
     """Inside: each `fit_module` call appends its per-epoch mean training losses (in order)."""
@@ -172,12 +232,14 @@ def fit_module(
     epochs: int,
     seed: int,
     trainer: TrainerSettings | None = None,
+    holdout: Holdout | None = None,
 ) -> int:
-    """Run `epochs` passes over a DataModule; returns steps.
+    """Run `epochs` passes over a DataModule (fewer where a `holdout`'s patience stops it);
+    returns steps.
 
     `trainer.loop` picks a fresh `lightning.Trainer` or the bare loop of the same steps.
     Inside `recording_losses()` the fit's per-epoch mean losses are appended there (the
-    weights are the same with or without).
+    weights are the same with or without), then the held-out curve if there is one.
     Lightning turns Ctrl-C into `exit(1)`; that is raised again here as `InterruptedFit`, so
     experiments can save what they have and report the interruption.
     """
@@ -186,13 +248,18 @@ def fit_module(
     settings = trainer or TrainerSettings()
     curves = _CURVES.get()
     losses = EpochLosses() if curves is not None else None
+    tracker = HoldoutTracker(module, holdout) if holdout is not None else None
     torch.manual_seed(seed)
     if settings.loop == "plain":
-        steps = _plain_fit(module, datamodule, epochs, settings.precision, losses)
+        steps = _plain_fit(module, datamodule, epochs, settings.precision, losses, tracker)
     else:
-        steps = _lightning_fit(module, datamodule, epochs, settings, losses)
+        steps = _lightning_fit(module, datamodule, epochs, settings, losses, tracker)
+    if tracker is not None:
+        tracker.finish()
     if curves is not None and losses is not None:
         curves.append(losses.curve())
+        if tracker is not None:
+            curves.append(tracker.curve)
     return steps
 
 
@@ -202,6 +269,7 @@ def _lightning_fit(
     epochs: int,
     settings: TrainerSettings,
     losses: EpochLosses | None,
+    tracker: HoldoutTracker | None = None,
 ) -> int:
     """`epochs` passes with a fresh `lightning.Trainer`; returns steps."""
     _quiet_lightning()
@@ -218,7 +286,7 @@ def _lightning_fit(
         enable_model_summary=False,
         num_sanity_val_steps=0,
         log_every_n_steps=1_000_000,
-        callbacks=[_step_callback(losses)],
+        callbacks=[_step_callback(losses, tracker)],
     )
     try:
         fitter.fit(module, datamodule=datamodule)
@@ -237,9 +305,10 @@ def _autocast(precision: str) -> Any:
     return contextlib.nullcontext()
 
 
-def _step_callback(losses: EpochLosses | None) -> L.Callback:
-    """A Lightning callback that raises a pending Ctrl-C after every step (core/interrupts)
-    and, given `losses`, adds each step's loss there."""
+def _step_callback(losses: EpochLosses | None, tracker: HoldoutTracker | None = None) -> L.Callback:
+    """A Lightning callback that raises a pending Ctrl-C after every step (core/interrupts),
+    given `losses` adds each step's loss there, and given `tracker` scores the held-out
+    rows after every epoch (stopping the fit when its patience runs out)."""
     import lightning as L
 
     class StepHooks(L.Callback):
@@ -256,9 +325,11 @@ def _step_callback(losses: EpochLosses | None) -> L.Callback:
                 losses.add(outputs["loss"])
             interrupts.check()
 
-        def on_train_epoch_end(self, *args: Any, **kwargs: Any) -> None:
+        def on_train_epoch_end(self, trainer: L.Trainer, *args: Any, **kwargs: Any) -> None:
             if losses is not None:
                 losses.end_epoch()
+            if tracker is not None and tracker.after_epoch():
+                trainer.should_stop = True
 
     return StepHooks()
 
@@ -269,6 +340,7 @@ def _plain_fit(
     epochs: int,
     precision: str = "32-true",
     losses: EpochLosses | None = None,
+    tracker: HoldoutTracker | None = None,
 ) -> int:
     """Lightning's automatic optimization, step for step, in a bare loop; returns steps.
 
@@ -295,6 +367,8 @@ def _plain_fit(
                 interrupts.check()  # a safe point: a pending Ctrl-C lands here
             if losses is not None:
                 losses.end_epoch()
+            if tracker is not None and tracker.after_epoch():
+                break
     except KeyboardInterrupt as exc:
         raise InterruptedFit("interrupted while fitting a model") from exc
     keep = getattr(module, "keep_optimizer_state", None)

@@ -407,6 +407,18 @@ def test_lifelong_method_labels_name_the_weighting_and_a_non_default_feature_gro
     label = method_label({**base, "features": "scene"}, occupancy)
     assert label == "mixture+replay [scene[summary=occupancy]]"
     assert method_label(base, {"name": "operator"}) == "mixture+replay"
+    # Per-domain models, and fit settings away from the paper's, enter the label too.
+    assert method_label(base, None, "domain") == "mixture+replay [per-domain models]"
+    bf16 = {"trainer": {"precision": "bf16-mixed"}, "model": {"holdout_fraction": 0.0}}
+    assert method_label(base, None, "shared", bf16) == "mixture+replay [bf16-mixed]"
+    assert method_label({"sampler": "uniform"}, None, "shared", bf16) == "uniform"
+    stop = {"model": {"holdout_fraction": 0.1, "early_stopping_patience": 20}}
+    assert method_label(base, None, "shared", stop) == (
+        "mixture+replay [holdout 0.1, early stopping 20]"
+    )
+    assert method_label(base, None, "shared", {"trainer": {"precision": "32-true"}}) == (
+        "mixture+replay"
+    )
 
 
 def test_the_lifelong_table_gives_the_ratio_to_uniform_and_the_training_work(tmp_path):

@@ -24,7 +24,11 @@ TINY = [
     "aux_norm.states_per_problem=10",
     "planner.max_samples_total=600",
     "benchmark.side_by_side_repeats=2",
+    "benchmark.household_train_problems=2",
+    "benchmark.household_eval_problems=2",
+    "benchmark.household_repeats=2",
 ]
+HOUSEHOLD_FAMILY = "boxing_books_up_for_storage"  # BenchmarkConfig's default
 
 
 @pytest.fixture(scope="module")
@@ -83,6 +87,81 @@ def test_benchmark_writes_every_section(benchmark_run):
     assert "| uniform on books |" in output  # the table is printed too
 
 
+def test_benchmark_household_section(benchmark_run):
+    """The household section (a default section): its own household domain and budgets, the
+    hand-crafted sampler and the mixture at the bank's batch and at auto on the same
+    problems, and each cache's drawn / used counts."""
+    run_dir, _ = benchmark_run
+    result = json.loads((run_dir / "benchmark.json").read_text())
+    assert result["benchmark"]["sections"][-1] == "household"
+    h = result["household"]
+    assert h["family"] == HOUSEHOLD_FAMILY
+    # The household budgets, not the run's planner.max_samples_total=600 (books).
+    assert (h["planner"]["max_samples_total"], h["planner"]["max_samples_per_step"]) == (1000, 10)
+    assert h["train"][HOUSEHOLD_FAMILY]["num_solved"] == 2
+    samplers = h["samplers"]
+    assert list(samplers) == ["handcrafted", "mixture", "mixture_auto"]
+    assert {r["num_problems"] for r in samplers.values()} == {2}  # the same problems
+    assert "candidate_cache" not in samplers["handcrafted"]
+    for name, batch in (("mixture", 25), ("mixture_auto", 10)):  # the bank's 25; M x 1
+        cache = samplers[name]["candidate_cache"]
+        assert cache["candidate_batch_size"] == batch
+        assert cache["reverse_passes"] > 0
+        assert cache["candidates_drawn"] == batch * cache["reverse_passes"]
+        assert 0 < cache["candidates_used"] <= cache["candidates_drawn"]
+        assert cache["used_share"] == cache["candidates_used"] / cache["candidates_drawn"]
+        assert len(samplers[name]["time_per_problem_s_repeats"]) == 2
+    assert h["bank_candidate_batch_size"] == 25
+    assert h["used_share_default"] == samplers["mixture"]["candidate_cache"]["used_share"]
+    assert h["used_share_auto"] == samplers["mixture_auto"]["candidate_cache"]["used_share"]
+    assert h["time_ratio_auto_over_default"] == pytest.approx(
+        samplers["mixture_auto"]["median_time_per_problem_s"]
+        / samplers["mixture"]["median_time_per_problem_s"]
+    )
+    # Its bank and metrics beside the side-by-side's, none overwritten.
+    assert (run_dir / "household" / "bank.pt").exists() and (run_dir / "bank.pt").exists()
+    for name in samplers:  # written once, whatever the repeats
+        records = (run_dir / f"metrics_household_{name}.jsonl").read_text().splitlines()
+        assert len(records) == 2
+    assert len((run_dir / "metrics_mixture.jsonl").read_text().splitlines()) == 1
+    table = (run_dir / "benchmark.md").read_text()
+    assert f"| {HOUSEHOLD_FAMILY}, K=2, 2 problems, B=1000, M=10 |" in table
+    for row in ("| handcrafted | ", "| mixture | ", "| mixture_auto | "):
+        assert row in table
+    assert "| time / problem, mixture_auto / mixture | " in table
+    assert "| used / drawn, mixture (batch 25) | " in table
+    assert "| used / drawn, mixture_auto | " in table
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        (["benchmark.household_train_problems=0"], "benchmark.household_train_problems must be"),
+        (["benchmark.household_eval_problems=-2"], "benchmark.household_eval_problems must be"),
+        (["benchmark.household_repeats=0"], "benchmark.household_repeats must be"),
+        (["benchmark.household_family=attic"], "benchmark.household_family must be one of"),
+    ],
+)
+def test_benchmark_refuses_bad_household_settings(overrides, message):
+    from tamp_ll.experiments.common import ConfigError
+
+    with pytest.raises(ConfigError, match=message) as info:
+        validate_with(overrides)
+    assert "\n" not in str(info.value)
+
+
+def validate_with(overrides):
+    from hydra import compose, initialize_config_module
+
+    from tamp_ll.config.schema import register_schemas
+    from tamp_ll.experiments import benchmark
+
+    register_schemas()
+    with initialize_config_module("tamp_ll.conf", version_base="1.3"):
+        cfg = compose("config", overrides=["experiment=benchmark", *overrides])
+    benchmark.validate(cfg)
+
+
 @pytest.mark.parametrize(
     ("overrides", "message"),
     [
@@ -93,14 +172,7 @@ def test_benchmark_writes_every_section(benchmark_run):
     ],
 )
 def test_benchmark_refuses_bad_settings(overrides, message):
-    from hydra import compose, initialize_config_module
-
-    from tamp_ll.config.schema import register_schemas
-    from tamp_ll.experiments import benchmark
     from tamp_ll.experiments.common import ConfigError
 
-    register_schemas()
-    with initialize_config_module("tamp_ll.conf", version_base="1.3"):
-        cfg = compose("config", overrides=["experiment=benchmark", *overrides])
     with pytest.raises(ConfigError, match=message):
-        benchmark.validate(cfg)
+        validate_with(overrides)

@@ -236,6 +236,14 @@ def test_aggregating_hand_made_runs(tmp_path):
     )
     analysis.main([str(tmp_path)])
     assert (tmp_path / "lifelong.png").exists() and (tmp_path / "lifelong.md").exists()
+    # Given job folders first, the aggregate goes to stdout only: a run's folder holds one run.
+    before = sorted(p.name for p in (tmp_path / "u0").iterdir())
+    analysis.main([str(tmp_path / "u0"), str(tmp_path / "m0")])
+    assert sorted(p.name for p in (tmp_path / "u0").iterdir()) == before
+    with pytest.raises(SystemExit) as refused:
+        analysis.main([str(tmp_path), "--out", str(tmp_path / "m0")])
+    assert refused.value.code == 2
+    assert sorted(p.name for p in (tmp_path / "m0").iterdir()) == ["metrics.jsonl", "summary.json"]
     only_seed_1 = analysis.read_runs(tmp_path, seeds=[1])
     assert only_seed_1["uniform"].seeds == (1,) and only_seed_1["mixture+replay"].seeds == (1,)
 

@@ -54,3 +54,42 @@ def test_the_cycles_entry_holds_the_first_and_final_epochs_not_the_curves(report
 def test_curves_from_worker_processes_equal_the_serial_ones(reports):
     _, parallel = fitted(workers=2)
     assert [(r.model, r.curves) for r in parallel] == [(r.model, r.curves) for r in reports[1]]
+
+
+def test_a_row_is_held_out_by_its_stable_id_in_every_update():
+    import numpy as np
+
+    from tamp_ll.learning.updates import holdout_rows
+
+    ids = np.array([[problem, 7, rank] for problem in range(200) for rank in range(3)])
+    held = holdout_rows(ids, 0.2, seed=3)
+    assert 0.15 < held.mean() < 0.25  # about the fraction
+    # the same rows whatever else the set holds, and in whatever order they come
+    np.testing.assert_array_equal(holdout_rows(ids[::-1], 0.2, 3), held[::-1])
+    np.testing.assert_array_equal(holdout_rows(ids[:30], 0.2, 3), held[:30])
+    assert not np.array_equal(holdout_rows(ids, 0.2, 4), held)  # another run, another split
+    assert not holdout_rows(ids, 0.0, 3).any()
+
+
+def test_a_held_out_split_records_its_loss_and_leaves_its_rows_out_of_the_fit():
+    _, first = toy_dataset(4)
+    _, second = toy_dataset(3, first=4)
+    split = {**SMALL_MODEL, "holdout_fraction": 0.5}
+    bank = ModelBank(split, SMALL_NSRT, aux_norm={"Fill": [0.4]}, seed=3)
+    scratch = update_bank(bank, first, None, [SPECIALIZED], CONTROLLERS, positives="success")
+    replay = update_bank(
+        bank, second, first, [SPECIALIZED], CONTROLLERS, ReplayStrategy(), "success", salt="c1"
+    )
+    plain = ModelBank(SMALL_MODEL, SMALL_NSRT, aux_norm={"Fill": [0.4]}, seed=3)
+    (whole,) = update_bank(plain, first, None, [SPECIALIZED], CONTROLLERS, positives="success")
+    (fresh,), (update,) = scratch, replay
+    assert fresh.holdout_records > 0
+    assert fresh.new_records + fresh.holdout_records == whole.new_records
+    assert update.holdout_records > 0 and update.old_records < fresh.new_records + 1
+    for report in (fresh, update):
+        assert list(report.curves) == ["loss", "holdout_loss"]
+        assert len(report.curves["holdout_loss"]) == report.epochs
+        entry = report.entry()
+        assert entry["holdout_loss_best"] == min(report.curves["holdout_loss"])
+        assert entry["holdout_records"] == report.holdout_records
+    assert "holdout_records" not in whole.entry()  # no split: the paper's entry, unchanged

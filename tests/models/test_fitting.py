@@ -143,3 +143,49 @@ def test_trainer_loop_settings_are_checked(settings, message):
 
     with pytest.raises(ValueError, match=message):
         TrainerSettings(**settings)
+
+
+def test_scoring_a_held_out_set_changes_no_weight_and_records_one_loss_per_epoch():
+    from tamp_ll.learning.datamodules import RetrainDataModule
+    from tamp_ll.models.config import TrainerSettings
+    from tamp_ll.models.fitting import Holdout, holdout_loss, recording_losses
+
+    scored, plain, tensors = _diffusion_pair()
+    train, held = tuple(t[:250] for t in tensors), tuple(t[250:] for t in tensors)
+    settings = TrainerSettings(loop="plain")
+    with recording_losses() as curves:
+        scored.fit(RetrainDataModule(train, None, 64, 0), 4, 0, settings, Holdout(held, 7))
+    plain.fit(RetrainDataModule(train, None, 64, 0), 4, 0, settings)
+    assert _same_weights_and_adam(scored, plain)
+    assert [len(c) for c in curves] == [4, 4]  # the training curve, then the held-out one
+    # the same step draws and noise at every scoring: a fixed model scores the same loss
+    assert holdout_loss(plain, Holdout(held, 7)) == holdout_loss(plain, Holdout(held, 7))
+    assert curves[1][-1] == pytest.approx(holdout_loss(plain, Holdout(held, 7)), rel=1e-6)
+
+
+def test_early_stopping_stops_alike_in_both_loops_and_keeps_the_best_epoch():
+    from tamp_ll.learning.datamodules import RetrainDataModule
+    from tamp_ll.models.config import TrainerSettings
+    from tamp_ll.models.fitting import Holdout, holdout_loss, recording_losses
+
+    lightning_model, plain_model, tensors = _diffusion_pair()
+    train = tuple(t[:250] for t in tensors)
+    # held-out targets unlike the training ones: the held-out loss soon stops improving
+    held = (tensors[0][250:], -tensors[1][250:], 1.0 - tensors[2][250:])
+    found = []
+    for loop, model in (("lightning", lightning_model), ("plain", plain_model)):
+        with recording_losses() as curves:
+            steps = model.fit(
+                RetrainDataModule(train, None, 64, 0), 60, 0, TrainerSettings(loop=loop),
+                Holdout(held, 3, patience=3),
+            )  # fmt: skip
+        found.append((steps, curves))
+    (steps, curves), (plain_steps, plain_curves) = found
+    assert steps == plain_steps and curves == plain_curves
+    held_curve = curves[1]
+    best = min(range(len(held_curve)), key=held_curve.__getitem__)
+    assert len(held_curve) == best + 1 + 3 < 60  # stopped 3 epochs after its best
+    assert steps == 4 * len(held_curve)  # 4 steps an epoch: 250 rows at batch 64
+    # the weights are the best epoch's again: they score its held-out loss
+    assert holdout_loss(plain_model, Holdout(held, 3)) == pytest.approx(held_curve[best], rel=1e-6)
+    assert _same_weights_and_adam(lightning_model, plain_model)

@@ -7,3 +7,4 @@ jobs:
   - {labels: [mixture+finetune, mixture+retrain, generic+replay, specialized+replay, nsrt+replay], seeds: [0, 1, 2]}
   - {labels: ["mixture+replay [scene]"], seeds: [0, 1, 2]}
   - {labels: [mixture@competence_next+replay], seeds: [0, 1, 2]}
+  - {labels: ["mixture+replay [per-domain models]"], seeds: [0, 1, 2]}

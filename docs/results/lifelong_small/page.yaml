@@ -3,6 +3,7 @@ command: |
   make lifelong-small             # uniform; mixture + replay / retrain / finetune (forgetting on); generic, specialized, nsrt + replay
   make lifelong-small-competence  # the outcome-aware mixtures, and their variants on seed 0
   make lifelong-small-scene       # mixture + replay under features=scene
+  make lifelong-small-per-domain  # mixture + replay, no model shared across domains (lifelong.model_scope=domain)
   make results-collect STUDY=lifelong_small RESULTS_FROM=multirun/lifelong_small
 about: >
   The five planar domains in a seeded order, `60` problems each, an update every `20`
@@ -19,7 +20,8 @@ views:
     figure: lifelong.png
     note: >
       The update strategies and the single-model baselines. The forgetting table comes from
-      the finetune runs only: no replay or retrain run has the forgetting evaluation yet.
+      the finetune runs of this study; replay and retrain with the forgetting evaluation, on
+      the same seeds, are in [forgetting_control](../forgetting_control/README.md).
   - title: Every method
     kind: lifelong
     dirs: [docs/results/lifelong_small]
@@ -36,3 +38,15 @@ views:
            docs/results/lifelong_small/mixture_competence_replay_seed*, docs/results/lifelong_small/mixture_competence_plan_replay_seed*,
            docs/results/lifelong_small/mixture_competence_next_replay_seed*]
     figure: competence.png
+  - title: Models per domain against the paper's sharing (issue `32`)
+    kind: lifelong
+    dirs: [docs/results/lifelong_small/uniform_seed*, docs/results/lifelong_small/mixture_replay_seed*,
+           docs/results/lifelong_small/mixture_replay__per-domain_models__seed*]
+    figure: per_domain.png
+    note: >
+      `lifelong.model_scope=domain` gives every domain its own generic models (per controller
+      and domain, as the offline study's single-domain samplers), so a domain's block never
+      reads or changes another domain's models and a new domain starts from uniform alone.
+      The paper's mixture + replay shares one generic model per controller across the stream.
+      The per-domain runs ran at a later commit than the shared ones; the shared runs,
+      rerun at that commit, gave the same samples for every problem of every seed.

@@ -24,3 +24,15 @@ views:
     files: [before/verify.md]
     tables: 1
     note: The per-plan table is in `before/verify.md`.
+  - title: The lifelong runs, before and after
+    kind: include
+    command: PYTHONHASHSEED=0 python -m tamp_ll.run experiment=lifelong lifelong=household seed=0 sampler=mixture ...
+    note: Each lifelong run's own `summary.json`, under the physics before the rest rule and after it.
+    files: [before/summary.json, after/summary.json]
+    keys: [num_problems, num_solved, total_samples, mean_samples_per_attempted]
+  - title: Plans re-executed, before and after
+    kind: include
+    command: python -m tamp_ll.run experiment=verify verify.run_dir=<the lifelong run>
+    note: Verify's own `verify.json` of each run, over every solved plan.
+    files: [before/verify.json, after/verify.json]
+    keys: [num_plans, num_reexecuted]

@@ -1,6 +1,6 @@
 """`experiment=benchmark`: how fast sampling, training and planning are (docs/performance.md).
 
-Four sections (`benchmark.sections`), each timed on this machine, min over repeats:
+Five sections (`benchmark.sections`), each timed on this machine, min over repeats:
 
 - `uniform`: the uniform sampler's samples per second on books;
 - `sampling`: learned us per candidate for each k (`benchmark.sampling_steps`) and batch size
@@ -12,11 +12,18 @@ Four sections (`benchmark.sections`), each timed on this machine, min over repea
 - `side_by_side`: a small books bank (K = `benchmark.side_by_side_train_problems`) trained
   here, then uniform and the mixture (the run's `model.sampling_*`; optionally, with
   `benchmark.side_by_side_baseline`, also the 100-step torch sampler) plan the same
-  evaluation problems.
+  evaluation problems;
+- `household`: a small bank of one household family (`benchmark.household_family`, K =
+  `benchmark.household_train_problems` solved by the hand-crafted sampler) trained here at
+  the household budgets (B = 1,000, M = 10), then the hand-crafted sampler and the mixture
+  at the bank's candidate batch and at `sampler.candidate_batch_size=auto` plan the same
+  evaluation problems: samples, solved share, time per problem, and the candidate cache's
+  candidates drawn, used and used / drawn (issue 33). It builds its own household domain
+  and planner; every other section runs on books.
 
 Writes benchmark.json and benchmark.md, and logs the table. One module per section
-(uniform.py, sampling.py, training.py, side_by_side.py), the report in table.py and what
-they share in base.py.
+(uniform.py, sampling.py, training.py, side_by_side.py, household.py), the report in
+table.py and what they share in base.py.
 """
 
 from __future__ import annotations
@@ -38,6 +45,11 @@ from tamp_ll.experiments.benchmark.base import (
     benchmark_models,
     best_time,
     settings,
+)
+from tamp_ll.experiments.benchmark.household import (
+    household,
+    household_view,
+    validate_household,
 )
 from tamp_ll.experiments.benchmark.sampling import matmul_floor, sampling_speed
 from tamp_ll.experiments.benchmark.side_by_side import offline_view, plan_side, side_by_side
@@ -71,6 +83,8 @@ __all__ = [
     "benchmark_models",
     "benchmark_table",
     "best_time",
+    "household",
+    "household_view",
     "machine_info",
     "matmul_floor",
     "offline_view",
@@ -87,12 +101,13 @@ __all__ = [
 ]
 
 log = logging.getLogger(__name__)
-SECTIONS = ("uniform", "sampling", "training", "side_by_side")
+SECTIONS = ("uniform", "sampling", "training", "side_by_side", "household")
 BENCHMARK_DOMAIN = "books"
 
 
 def validate(cfg: DictConfig) -> None:
-    """Sizes, sections and the books domain, before anything is timed."""
+    """Sizes, sections and the books domain, before anything is timed (the household
+    section's family and sizes too; its domain is its own, the run's stays books)."""
     if cfg.benchmark is None:
         raise ConfigError("experiment=benchmark needs the benchmark section")
     bench = settings(cfg)
@@ -111,6 +126,7 @@ def validate(cfg: DictConfig) -> None:
         "side_by_side_repeats",
     ):
         positive_int(cfg, f"benchmark.{key}")
+    validate_household(cfg)
     for key in ("batch_sizes", "sampling_steps"):
         values = bench[key]
         if not values or any(
@@ -126,7 +142,10 @@ def validate(cfg: DictConfig) -> None:
         )
     domain = build_domain(cfg)
     if domain.name != BENCHMARK_DOMAIN:
-        raise ConfigError(f"experiment=benchmark runs on books, got domain={domain.name}")
+        raise ConfigError(
+            f"experiment=benchmark runs on books (the household section's family is "
+            f"benchmark.household_family), got domain={domain.name}"
+        )
     check_task_generation(domain)
     build_trainer_settings(cfg)
 
@@ -148,6 +167,7 @@ def run(cfg: DictConfig, ctx: RunContext) -> dict[str, Any]:
         "sampling": lambda: sampling_speed(cfg),
         "training": lambda: training_speed(cfg),
         "side_by_side": lambda: side_by_side(cfg, ctx),
+        "household": lambda: household(cfg, ctx),
     }
     for name in bench["sections"]:
         t0 = time.perf_counter()

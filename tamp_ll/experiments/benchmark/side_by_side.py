@@ -118,6 +118,7 @@ def plan_side(
     from tamp_ll.experiments.offline import EVAL_STREAM
     from tamp_ll.experiments.parallel import PlanRecipe, build, plan_indices
     from tamp_ll.samplers.competence import outcome_weighting
+    from tamp_ll.samplers.usage import candidate_usage
 
     recipe = PlanRecipe(
         domain=container(study.domain),
@@ -127,8 +128,10 @@ def plan_side(
         torch_threads=study.torch_threads,
     )
     path = ctx.run_dir / f"metrics_{name}.jsonl"
+    sampler = build(recipe.with_token()).sampler  # the one plan_indices plans with, here
+    before = candidate_usage(sampler)  # a sampler built earlier has counted problems already
     # An outcome-aware weighting merges its evidence as `experiment=offline` does.
-    competence = outcome_weighting(build(recipe.with_token()).sampler)
+    competence = outcome_weighting(sampler)
     ledger = competence.new_ledger() if competence is not None else None
     with MetricsWriter(path, {**ctx.identity, "sampler": name}) as out:
         outcomes = plan_indices(
@@ -143,15 +146,13 @@ def plan_side(
     stats = summarize(records, sum(r["timings"]["total_s"] for r in records))
     calls = sum(r["num_sampler_calls"] for r in records)
     stats["us_per_draw"] = 1e6 * stats["time_breakdown_s"]["sampling"] / max(calls, 1)
-    # The sampler that just planned (in this process; plan_indices tokens the recipe alike).
-    cache = getattr(build(recipe.with_token()).sampler, "cache", None)
-    if cache is not None:
+    # The sampler that just planned (in this process; plan_indices tokens the recipe alike):
+    # its cache's counts over these problems.
+    usage = candidate_usage(build(recipe.with_token()).sampler, since=before)
+    if usage is not None:
         stats["candidate_cache"] = {
-            "reverse_passes": cache.reverse_passes,
-            "joint_passes": cache.joint_passes,
-            "candidates_drawn": cache.candidates_drawn,
-            "candidates_used": cache.candidates_used,
-            "us_per_draw_in_reverse_passes": 1e6 * cache.refill_s / max(calls, 1),
+            **usage,
+            "us_per_draw_in_reverse_passes": 1e6 * usage["refill_s"] / max(calls, 1),
         }
     return stats
 

@@ -95,4 +95,55 @@ def benchmark_table(result: dict[str, Any]) -> str:
             "competence / geometric mixture: "
             f"{s['time_ratio_competence_over_geometric']:.2f}"
         )
+    if "household" in result:
+        lines += ["", *household_rows(result["household"])]
     return "\n".join(lines).rstrip()
+
+
+def household_rows(h: dict[str, Any]) -> list[str]:
+    """The household section: one row per sampler, then auto / default in single numbers."""
+
+    def share(value: float | None) -> str:
+        return "-" if value is None else f"{value:.0%}"
+
+    budgets = f"B={h['planner']['max_samples_total']}, M={h['planner']['max_samples_per_step']}"
+    lines = [
+        f"| {h['family']}, K={h['train_problems']}, {h['eval_problems']} problems, {budgets} "
+        f"| solved | samples / attempted | time / problem (s), median of {h['repeats']} | "
+        "candidate batch | candidates drawn | used | used / drawn | reverse passes | "
+        "in reverse passes (s / problem) |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for name, r in h["samplers"].items():
+        cache = r.get("candidate_cache")
+        counts = (
+            [
+                str(cache["candidate_batch_size"]),
+                f"{cache['candidates_drawn']:,}",
+                f"{cache['candidates_used']:,}",
+                share(cache["used_share"]),
+                f"{cache['reverse_passes']:,}",
+                f"{cache['refill_s'] / max(r['num_problems'], 1):.3f}",
+            ]
+            if cache
+            else ["-"] * 6
+        )
+        samples = r["mean_samples_per_attempted"]
+        lines.append(
+            f"| {name} | {r['num_solved']}/{r['num_problems']} | "
+            f"{'-' if samples is None else f'{samples:,.0f}'} | "
+            f"{r['median_time_per_problem_s']:.3f} | {' | '.join(counts)} |"
+        )
+    lines += [
+        "",
+        f"| {h['family']}: auto against the default batch | value |",
+        "|---|---:|",
+        f"| time / problem, mixture_auto / mixture | {h['time_ratio_auto_over_default']:.2f} |",
+        f"| used / drawn, mixture (batch {h['bank_candidate_batch_size']}) | "
+        f"{share(h['used_share_default'])} |",
+        f"| used / drawn, mixture_auto | {share(h['used_share_auto'])} |",
+        "",
+        "Another candidate batch draws other candidates (other seeds, the same distribution), "
+        "so the two mixture rows need not take the same samples.",
+    ]
+    return lines
