@@ -7,7 +7,7 @@ export WANDB_MODE ?= offline
 
 .PHONY: setup run solve test lint format check-install bench calibrate calibrate-household \
 	gallery gallery-household lifelong-small lifelong-small-competence lifelong-small-scene \
-	lifelong-small-per-domain lifelong-paper-per-domain \
+	lifelong-small-per-domain lifelong-paper-per-domain lifelong-household-scene-split \
 	lifelong-paper lifelong-household lifelong-household-paper-epochs study-small clean \
 	results-collect results-status results-pages results-check
 
@@ -167,6 +167,20 @@ lifelong-household: setup
 		hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/mixture
 	$(HOUSEHOLD_SWEEP) sampler=mixture strategy=replay sampler/weighting=competence \
 		model.epochs=300 model.replay_epochs=30 hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/mixture_competence
+	$(PY) -m tamp_ll.analysis.lifelong $(HOUSEHOLD_LIFELONG_DIR)
+
+# The household scene group split into its three changes (issue 34), mixture + replay at the
+# short epochs: the scene features alone (world-frame NavigateTo params, no pre-check), with
+# the target-frame params, and with the pre-check too (features=scene as is).
+lifelong-household-scene-split: setup
+	$(HOUSEHOLD_SWEEP) sampler=mixture strategy=replay model.epochs=300 model.replay_epochs=30 \
+		features=scene +features.nav_params=world sampler.proposal_precheck=false \
+		hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/scene_features_only
+	$(HOUSEHOLD_SWEEP) sampler=mixture strategy=replay model.epochs=300 model.replay_epochs=30 \
+		features=scene sampler.proposal_precheck=false \
+		hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/scene_target_frame
+	$(HOUSEHOLD_SWEEP) sampler=mixture strategy=replay model.epochs=300 model.replay_epochs=30 \
+		features=scene hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/scene_precheck
 	$(PY) -m tamp_ll.analysis.lifelong $(HOUSEHOLD_LIFELONG_DIR)
 
 # The household stream at the paper's epochs (1,000 from scratch, 100 per replay update, the

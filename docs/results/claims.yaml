@@ -1,4 +1,4 @@
-# The paper's six claims, here: each claim's status is a judgement on its evidence rows, and
+# The paper's claims, here: each claim's status is a judgement on its evidence rows, and
 # every number of those rows is computed by `python -m tamp_ll.analysis.pages` from the
 # committed job folders of the study it names.
 claims:
@@ -74,3 +74,20 @@ claims:
       - {kind: lifelong_ratio, study: lifelong_household_paper_epochs, method: mixture+replay, versus: handcrafted}
       - {kind: lifelong_solved, study: lifelong_household_pinned, method: "mixture@competence_plan+replay [scene]"}
       - {kind: lifelong_ratio, study: lifelong_household_pinned, method: "mixture@competence_plan+replay [scene]", versus: handcrafted}
+  - claim: Lifelong (planar), generic models shared across the stream's domains serve the new object types (the paper uses the generic and uniform samplers at `0.5` each for a type it has not seen)
+    status: Not at the paper's protocol, on two seeds; within one s.e. on the short stream
+    why: >
+      With every domain's models its own (`lifelong.model_scope=domain`, an option beside the
+      paper's sharing), the paper's protocol spends less on both seeds, at well under half the
+      gradient steps: a new domain's first cycle is uniform's instead of dearer, and the later
+      cycles are cheaper too (see the study page's by-cycle table). The fix is partial: the
+      later cycles still show no trend, and the stream stays well above what the same amount
+      of data gives offline. On the short stream, with two updates of a domain's own data,
+      sharing is a little cheaper, within one s.e.
+    evidence:
+      - {kind: lifelong_ratio, study: lifelong_paper, method: "mixture+replay [per-domain models]", versus: mixture+replay}
+      - {kind: lifelong_ratio, study: lifelong_paper, method: "mixture+replay [per-domain models]"}
+      - {kind: lifelong_ratio, study: lifelong_paper, method: mixture+replay}
+      - {kind: lifelong_ratio, study: lifelong_small, method: "mixture+replay [per-domain models]", versus: mixture+replay}
+      - {kind: lifelong_ratio, study: lifelong_small, method: "mixture+replay [per-domain models]"}
+

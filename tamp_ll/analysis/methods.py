@@ -64,10 +64,13 @@ def _dotted_get(config: Mapping[str, Any], key: str) -> Any:
 
 # Fit settings that change a method's result, and what its label gains away from the paper's
 # value (a job without the key ran at the paper's): `mixture [bf16-mixed] K=50`.
-LABELLED_SETTINGS: dict[str, tuple[Any, str]] = {
+# The text is a format string of the value, or the text of each value.
+LABELLED_SETTINGS: dict[str, tuple[Any, str | dict[Any, str]]] = {
     "trainer.precision": ("32-true", "{}"),
     "model.holdout_fraction": (0.0, "holdout {}"),
     "model.early_stopping_patience": (None, "early stopping {}"),
+    # `auto`: on under features=scene, off under operator (each group's own default)
+    "sampler.proposal_precheck": ("auto", {True: "pre-check", False: "no pre-check"}),
 }
 
 
@@ -77,5 +80,5 @@ def settings_suffix(config: Mapping[str, Any] | None) -> str:
     for key, (paper, text) in LABELLED_SETTINGS.items():
         value = _dotted_get(config or {}, key)
         if value is not None and value != paper:
-            parts.append(text.format(value))
+            parts.append(text[value] if isinstance(text, dict) else text.format(value))
     return f" [{', '.join(parts)}]" if parts else ""

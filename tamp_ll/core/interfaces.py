@@ -49,6 +49,7 @@ class FeatureSpecSettings:
     radius: float
     summary: str = NEAREST_SUMMARY
     cells: int = 0  # occupancy grid cells per side (summary=occupancy)
+    nav_params: str | None = None  # household scene: NavigateTo's params, target or world frame
 
 
 def parse_feature_spec(
@@ -57,19 +58,25 @@ def parse_feature_spec(
     default_radius: float,
     default_cells: int = 0,
     summaries: Sequence[str] = (NEAREST_SUMMARY,),
+    nav_frames: Sequence[str] = (),
 ) -> FeatureSpecSettings:
     """The settings of a `features` config; ValueError names what is wrong.
 
     `scene` takes `neighbors` (k) and `radius` (the family's defaults otherwise), and, where
-    the family offers more than one, `summary` (one of `summaries`) and `cells`; the default
-    group has no settings (the defaults are returned unused).
+    the family offers more than one, `summary` (one of `summaries`) and `cells`, and where it
+    offers them, `nav_params` (one of `nav_frames`, the first the default); the default group
+    has no settings (the defaults are returned unused).
     """
     settings = {"name": spec} if isinstance(spec, str) else dict(spec)
     group = settings.pop("name", None)
     groups = (DEFAULT_FEATURE_GROUP, SCENE_FEATURE_GROUP)
     if group not in groups:
         raise ValueError(f"unknown features group '{group}' (choose from: {', '.join(groups)})")
-    known = ("neighbors", "radius", "summary", "cells") if group == SCENE_FEATURE_GROUP else ()
+    known: tuple[str, ...] = ()
+    if group == SCENE_FEATURE_GROUP:
+        known = ("neighbors", "radius", "summary", "cells") + (
+            ("nav_params",) if nav_frames else ()
+        )
     unknown = sorted(set(settings) - set(known))
     if unknown:
         raise ValueError(f"features={group} has no setting {', '.join(unknown)}")
@@ -93,7 +100,12 @@ def parse_feature_spec(
             raise ValueError(f"features.{unused[0]} has no effect with features.summary=occupancy")
     elif "cells" in settings:
         raise ValueError("features.cells needs features.summary=occupancy")
-    return FeatureSpecSettings(str(group), int(neighbors), float(radius), str(summary), int(cells))
+    nav = settings.get("nav_params", nav_frames[0] if nav_frames else None)
+    if nav_frames and nav not in nav_frames:
+        raise ValueError(f"features.nav_params must be one of {', '.join(nav_frames)}, got {nav!r}")
+    return FeatureSpecSettings(
+        str(group), int(neighbors), float(radius), str(summary), int(cells), nav
+    )
 
 
 # Draws one sampler call may reject before it gives up and returns its last draw: the

@@ -419,6 +419,12 @@ def test_lifelong_method_labels_name_the_weighting_and_a_non_default_feature_gro
     assert method_label(base, None, "shared", {"trainer": {"precision": "32-true"}}) == (
         "mixture+replay"
     )
+    no_precheck = {"sampler": {"proposal_precheck": False}}
+    assert method_label({**base, "features": "scene"}, None, "shared", no_precheck) == (
+        "mixture+replay [scene] [no pre-check]"
+    )
+    auto = {"sampler": {"proposal_precheck": "auto"}}
+    assert method_label(base, None, "shared", auto) == "mixture+replay"
 
 
 def test_the_lifelong_table_gives_the_ratio_to_uniform_and_the_training_work(tmp_path):

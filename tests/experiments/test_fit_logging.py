@@ -192,7 +192,10 @@ def test_lifelong_records_loss_ends_per_model_and_whole_curves_in_the_logger(lif
     assert steps == list(range(1, total + 1))  # an update's fits share its epochs' steps
 
 
-@pytest.mark.parametrize("point", ["trained:1", "cycle-logged:2"])
+# Killed after update 2's line in cycles.jsonl, its curves in fit_curves.jsonl, before the
+# state commit: the resume cuts both back and replays them (test_lifelong.py resumes from
+# the other kill points).
+@pytest.mark.parametrize("point", ["cycle-logged:2"])
 def test_a_resumed_lifelong_run_logs_the_same_curves(point, lifelong_csv, tmp_path):
     run_dir = tmp_path / "killed"
     killed = run_lifelong(run_dir, "logger=csv", env={"TAMP_LL_FAULT": point}, check=False)

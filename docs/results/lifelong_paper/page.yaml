@@ -1,6 +1,7 @@
 title: The paper's protocol end to end (`lifelong=paper`)
 command: |
   make lifelong-paper PAPER_SEEDS=0,1      # uniform, then mixture + replay, lifelong.workers=2
+  make lifelong-paper-per-domain PAPER_SEEDS=0,1   # mixture + replay, lifelong.model_scope=domain
   make results-collect STUDY=lifelong_paper RESULTS_FROM=multirun/lifelong_paper
 about: >
   The paper's planar protocol: the five domains, `2,500` problems, an update every `50`
@@ -12,3 +13,18 @@ views:
     kind: lifelong
     dirs: [docs/results/lifelong_paper]
     figure: lifelong.png
+  - title: Models per domain against the paper's sharing (issue `32`)
+    kind: lifelong
+    dirs: [docs/results/lifelong_paper/uniform_seed*, docs/results/lifelong_paper/mixture_replay_seed*,
+           docs/results/lifelong_paper/mixture_replay__per-domain_models__seed*]
+    figure: per_domain.png
+    note: >
+      `lifelong.model_scope=domain` gives every domain its own generic models (per controller
+      and domain, as the offline study's single-domain samplers): a domain's block never reads
+      or changes another domain's models, and a new domain starts from uniform alone. The
+      paper's mixture + replay shares one generic model per controller across the stream,
+      replaying every earlier domain's data into it and keeping the input ranges of its first
+      fit. The per-domain runs ran at a later commit, both at once on one core each (the
+      others one at a time with `lifelong.workers=2`), so wall clock and training seconds do
+      not compare; gradient steps and samples do (the shared `lifelong=small` runs, rerun at
+      that commit, gave the same samples for every problem).

@@ -8,4 +8,5 @@ name: scene
 # Settings (SceneFeatures' defaults otherwise): +features.neighbors=<k> (nearest objects
 # summarized), +features.radius=<r> (how far from the target's outline they may be);
 # planar only: +features.summary=occupancy (the container's interior as an occupancy grid
-# instead of the nearest objects) and +features.cells=<n> (its cells per side, 8).
+# instead of the nearest objects) and +features.cells=<n> (its cells per side, 8);
+# household only: +features.nav_params=world (NavigateTo's world-frame params, the paper's).

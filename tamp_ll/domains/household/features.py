@@ -233,6 +233,10 @@ FEATURE_GROUPS = (OPERATOR, SCENE)
 # Reachable's distance of a base that reaches the target nor touched by that base's disc.
 SCENE_RADIUS = REACHABLE_DISTANCE + ROBOT_RADIUS
 SCENE_NEIGHBORS = 4  # as planar: the k nearest other objects
+# features=scene +features.nav_params: NavigateTo params in the target's frame (the default)
+# or the world frame of the paper's operator features
+NAV_TARGET, NAV_WORLD = "target", "world"
+NAV_FRAMES = (NAV_TARGET, NAV_WORLD)
 MAX_LEVELS = 4  # level-height slots of a shelf or cabinet (the fridge has 3; shelves <= 4)
 SCENE_CACHE = "household_scene_features"  # state.cache key: features per operator objects
 ENTITY_CACHE = "household_entity_table"  # state.cache key: the entities' geometry rows
@@ -370,14 +374,25 @@ class SceneFeatures:
 
     neighbors: int = SCENE_NEIGHBORS
     radius: float = SCENE_RADIUS
-    operators: ClassVar[tuple[Operator, ...]] = TARGET_FRAME_OPERATORS
+    # NavigateTo's params: (distance, bearing) in the target's frame, or the paper's world
+    # offset (dx, dy), so the features and the param frame can be measured apart (issue 34)
+    nav_params: str = NAV_TARGET
+
+    @property
+    def operators(self) -> tuple[Operator, ...]:
+        """The operators, their NavigateTo params in `nav_params`'s frame."""
+        return TARGET_FRAME_OPERATORS if self.nav_params == NAV_TARGET else OPERATORS
 
     @property
     def group(self) -> str:
-        """`scene`, with its settings where they are not the defaults (`scene[k=8,r=2]`)."""
-        if (self.neighbors, self.radius) == (SCENE_NEIGHBORS, SCENE_RADIUS):
-            return SCENE
-        return f"{SCENE}[k={self.neighbors},r={self.radius:g}]"
+        """`scene`, with its settings where they are not the defaults (`scene[k=8,r=2]`,
+        `scene[nav=world]`)."""
+        settings = []
+        if (self.neighbors, self.radius) != (SCENE_NEIGHBORS, SCENE_RADIUS):
+            settings.append(f"k={self.neighbors},r={self.radius:g}")
+        if self.nav_params != NAV_TARGET:
+            settings.append(f"nav={self.nav_params}")
+        return f"{SCENE}[{','.join(settings)}]" if settings else SCENE
 
     def names(self, ground_op: GroundOperator) -> tuple[str, ...]:
         """The layout of `compute`, each name prefixed with the group."""
@@ -472,7 +487,7 @@ def feature_set(spec: FeatureSpec) -> FeatureSet:
     `scene` takes `neighbors` (k) and `radius` (SceneFeatures' defaults otherwise);
     `operator` has no settings.
     """
-    settings = parse_feature_spec(spec, SCENE_NEIGHBORS, SCENE_RADIUS)
+    settings = parse_feature_spec(spec, SCENE_NEIGHBORS, SCENE_RADIUS, nav_frames=NAV_FRAMES)
     if settings.group == OPERATOR:
         return OperatorFeatures()
-    return SceneFeatures(settings.neighbors, settings.radius)
+    return SceneFeatures(settings.neighbors, settings.radius, str(settings.nav_params))

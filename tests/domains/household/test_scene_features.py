@@ -298,3 +298,41 @@ def test_features_scene_builds_a_household_run():
         type(built)(
             dict(built.members) | {"x": family("polishing_furniture")}, "mixed", 240, "scene"
         )
+
+
+def test_scene_features_with_world_navigate_params_split_the_two_changes(
+    operator_domain, scene_domain
+):
+    """`+features.nav_params=world`: the scene features with the paper's NavigateTo params."""
+    world_scene = HouseholdDomain(
+        settle_steps=TEST_SETTLE_STEPS, features={"name": "scene", "nav_params": "world"}
+    )
+    assert world_scene.feature_group == "scene[nav=world]"
+    nav = scene_ops(world_scene)["NavigateTo"]
+    assert nav.controller == OPS["NavigateTo"].controller  # (dx, dy), as under operator
+    state, objs = room()
+    for name in ("table", "shelf", "box"):
+        target = objs[name]
+        op = nav.ground((target,))
+        # the same scene features as the target-frame group computes
+        np.testing.assert_array_equal(
+            world_scene.features(state, (target,)), scene_domain.features(state, (target,))
+        )
+        # and the operator group's hand-crafted draws and aux signals
+        world_op = OPS["NavigateTo"].ground((target,))
+        for seed in range(2):
+            a, _ = operator_domain.handcrafted_draw(state, world_op, np.random.default_rng(seed))
+            b, _ = world_scene.handcrafted_draw(state, op, np.random.default_rng(seed))
+            np.testing.assert_array_equal(a, b)
+            np.testing.assert_array_equal(
+                world_scene.aux_signals(state, op, b),
+                operator_domain.aux_signals(state, world_op, a),
+            )
+    with pytest.raises(ValueError, match="features.nav_params must be one of target, world"):
+        HouseholdDomain(
+            settle_steps=TEST_SETTLE_STEPS, features={"name": "scene", "nav_params": "polar"}
+        )
+    with pytest.raises(ValueError, match="has no setting nav_params"):
+        HouseholdDomain(
+            settle_steps=TEST_SETTLE_STEPS, features={"name": "operator", "nav_params": "world"}
+        )
