@@ -1,6 +1,7 @@
 title: Speed measurements of issue `33`
 command: |
   python -m tamp_ll.run experiment=benchmark 'benchmark.sections=[training]'   # bench_training/
+  python -m tamp_ll.run experiment=benchmark 'benchmark.sections=[household]'  # bench_household/ (in make bench)
   # fit_pool_before/ (the commit before the single fit pool) and fit_pool_after/, on warm caches:
   python -m tamp_ll.run experiment=offline study=small 'offline.eval_samplers=[mixture]' \
       offline.num_train_problems=50 offline.num_eval_problems=1 offline.workers=2 seed=0
@@ -24,3 +25,13 @@ views:
     command: python -m tamp_ll.run experiment=offline study=small ... offline.workers=2 seed=0
     files: [fit_pool_after/summary.json]
     keys: [wall_time_s, fit_wall_s]
+  - title: Household draws sized to the budget, the candidate cache's used share
+    kind: include
+    command: python -m tamp_ll.run experiment=benchmark 'benchmark.sections=[household]'
+    note: >
+      One household family's bank fitted here on hand-crafted demonstrations, then the
+      hand-crafted samplers, the mixture at the bank's candidate batch and the mixture with
+      `sampler.candidate_batch_size=auto` (the batch sized to the per-step budget) plan the
+      same problems, timed interleaved; the run shared the machine with other jobs.
+    files: [bench_household/benchmark.md]
+
