@@ -52,7 +52,7 @@ def features_suffix(group: str) -> str:
     return "" if group == DEFAULT_FEATURES else f" [{group}]"
 
 
-def _dotted_get(config: Mapping[str, Any], key: str) -> Any:
+def dotted_get(config: Mapping[str, Any], key: str) -> Any:
     """`config[a][b]` for `a.b`, None where any part is missing."""
     value: Any = config
     for part in key.split("."):
@@ -78,7 +78,7 @@ def settings_suffix(config: Mapping[str, Any] | None) -> str:
     """What a label gains for each LABELLED_SETTINGS key away from the paper's value."""
     parts = []
     for key, (paper, text) in LABELLED_SETTINGS.items():
-        value = _dotted_get(config or {}, key)
+        value = dotted_get(config or {}, key)
         if value is not None and value != paper:
             parts.append(text[value] if isinstance(text, dict) else text.format(value))
     return f" [{', '.join(parts)}]" if parts else ""

@@ -42,6 +42,7 @@ import yaml
 from tamp_ll.analysis.cli import BadInput, OneLineParser, check_dirs, check_out_dir, refuse
 from tamp_ll.analysis.methods import (
     DEFAULT_FEATURES,
+    dotted_get,
     features_label,
     features_suffix,
     settings_suffix,
@@ -116,14 +117,6 @@ LABEL_FREE_KEYS = {
 
 class MixedConfigsError(ValueError):
     """Jobs under one label whose configs differ beyond the seed."""
-
-
-def _dotted(config: dict[str, Any], key: str) -> Any:
-    """The value at a dotted key, or None where the path is missing."""
-    node: Any = config
-    for part in key.split("."):
-        node = node.get(part) if isinstance(node, dict) else None
-    return node
 
 
 def _without(config: dict[str, Any], dotted: Iterable[str]) -> dict[str, Any]:
@@ -212,11 +205,12 @@ class Job:
         if self.config is None:
             return None
         free = ("seed", *EXECUTION_KEYS, *LABEL_FREE_KEYS.get(self.experiment, ()))
-        at_default = [k for k, v in ADDED_SETTINGS.items() if _dotted(self.config, k) in (v, None)]
+        config = self.config
+        at_default = [k for k, v in ADDED_SETTINGS.items() if dotted_get(config, k) in (v, None)]
         config = _without(self.config, (*free, *at_default))
         for key in at_default:  # a section left empty by the removal is no difference either
             *parents, _ = key.split(".")
-            if parents and _dotted(config, ".".join(parents)) == {}:
+            if parents and dotted_get(config, ".".join(parents)) == {}:
                 config = _without(config, [".".join(parents)])
         return config
 

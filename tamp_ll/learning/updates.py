@@ -329,11 +329,13 @@ def _plan(
     assert new_rows is not None
     old_rows = _select(old, spec, key, positives)
     new_ids = _row_ids(new, spec, key, positives) if with_ids else None
+    exists = bank.get(spec.kind, key) is not None
     old_ids = None
-    if old_rows is not None and (with_ids or bank.get(spec.kind, key) is not None):
+    # ids of the old rows: for a held-out split, or for the strategy's pick of them
+    if old_rows is not None and (with_ids or (exists and strategy.uses_old)):
         assert old is not None
         old_ids = _row_ids(old, spec, key, positives)
-    if bank.get(spec.kind, key) is None:
+    if not exists:
         return _Plan(True, new_rows, old_rows, new_ids, old_ids)
     if old_rows is not None and strategy.uses_old:
         assert old_ids is not None
