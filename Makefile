@@ -4,10 +4,12 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 export WANDB_MODE ?= offline
+# e.g. AGGREGATE_FLAGS=--wandb: the study aggregators also log their figures and tables to wandb
+AGGREGATE_FLAGS ?=
 
 .PHONY: setup run solve test lint format check-install bench calibrate calibrate-household \
 	gallery gallery-household lifelong-small lifelong-small-competence lifelong-small-scene \
-	lifelong-small-per-domain lifelong-paper-per-domain lifelong-household-scene-split \
+	lifelong-small-per-domain lifelong-small-base-share lifelong-paper-per-domain lifelong-household-scene-split \
 	lifelong-paper lifelong-household lifelong-household-paper-epochs study-small clean \
 	results-collect results-status results-pages results-check
 
@@ -102,7 +104,7 @@ lifelong-small: setup
 		hydra.sweep.dir=$(LIFELONG_DIR)/single_models
 	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=nsrt strategy=replay \
 		hydra.sweep.dir=$(LIFELONG_DIR)/nsrt
-	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
+	$(PY) -m tamp_ll.analysis.lifelong $(AGGREGATE_FLAGS) $(LIFELONG_DIR)
 
 # The outcome-aware mixture (issue 16) beside those runs: competence, competence_plan and
 # competence_next (the next-step outcome) on seeds 0-2, and the other variants (combined
@@ -116,20 +118,27 @@ lifelong-small-competence: setup
 	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS_SHORT) sampler=mixture strategy=replay \
 		sampler/weighting=competence_geometric,competence_reset,competence_decay \
 		hydra.sweep.dir=$(LIFELONG_DIR)/mixture_competence_variants
-	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
+	$(PY) -m tamp_ll.analysis.lifelong $(AGGREGATE_FLAGS) $(LIFELONG_DIR)
 
 # The scene features (issue 17) in the lifelong stream: mixture + replay under features=scene.
 lifelong-small-scene: setup
 	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay features=scene \
 		hydra.sweep.dir=$(LIFELONG_DIR)/mixture_scene
-	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
+	$(PY) -m tamp_ll.analysis.lifelong $(AGGREGATE_FLAGS) $(LIFELONG_DIR)
 
 # Models scoped to their domain (issue 32): mixture + replay with no model shared across the
 # stream's domains (lifelong.model_scope=domain), beside the paper's sharing.
 lifelong-small-per-domain: setup
 	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay \
 		lifelong.model_scope=domain hydra.sweep.dir=$(LIFELONG_DIR)/mixture_per_domain
-	$(PY) -m tamp_ll.analysis.lifelong $(LIFELONG_DIR)
+	$(PY) -m tamp_ll.analysis.lifelong $(AGGREGATE_FLAGS) $(LIFELONG_DIR)
+
+# Issue 32: mixture + replay with an exploration share for the base sampler (sampler.base_share).
+BASE_SHARE ?= 0.2
+lifelong-small-base-share: setup
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay \
+		sampler.base_share=$(BASE_SHARE) hydra.sweep.dir=$(LIFELONG_DIR)/mixture_base_share
+	$(PY) -m tamp_ll.analysis.lifelong $(AGGREGATE_FLAGS) $(LIFELONG_DIR)
 
 # The paper's 2D protocol end to end (lifelong=paper: 2,500 problems, 50 updates, 1,000 / 100
 # epochs): uniform and mixture + replay, one job at a time, each planning and fitting on
@@ -143,7 +152,7 @@ PAPER_SWEEP = $(PY) -m tamp_ll.run -m experiment=lifelong lifelong=paper progres
 lifelong-paper: setup
 	$(PAPER_SWEEP) sampler=uniform hydra.sweep.dir=$(PAPER_DIR)/uniform
 	$(PAPER_SWEEP) sampler=mixture strategy=replay hydra.sweep.dir=$(PAPER_DIR)/mixture
-	$(PY) -m tamp_ll.analysis.lifelong $(PAPER_DIR)
+	$(PY) -m tamp_ll.analysis.lifelong $(AGGREGATE_FLAGS) $(PAPER_DIR)
 
 # Issue 32 at the paper's protocol: mixture + replay with models per domain
 # (lifelong.model_scope=domain), both seeds at once, one core each.
@@ -151,7 +160,7 @@ lifelong-paper-per-domain: setup
 	$(PY) -m tamp_ll.run -m experiment=lifelong lifelong=paper progress=false seed=$(PAPER_SEEDS) \
 		hydra/launcher=joblib hydra.launcher.n_jobs=2 sampler=mixture strategy=replay \
 		lifelong.model_scope=domain hydra.sweep.dir=$(PAPER_DIR)/mixture_per_domain
-	$(PY) -m tamp_ll.analysis.lifelong $(PAPER_DIR)
+	$(PY) -m tamp_ll.analysis.lifelong $(AGGREGATE_FLAGS) $(PAPER_DIR)
 
 # The household lifelong results: mixture + replay (geometric and competence weightings)
 # against the hand-crafted samplers, with the
@@ -167,7 +176,7 @@ lifelong-household: setup
 		hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/mixture
 	$(HOUSEHOLD_SWEEP) sampler=mixture strategy=replay sampler/weighting=competence \
 		model.epochs=300 model.replay_epochs=30 hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/mixture_competence
-	$(PY) -m tamp_ll.analysis.lifelong $(HOUSEHOLD_LIFELONG_DIR)
+	$(PY) -m tamp_ll.analysis.lifelong $(AGGREGATE_FLAGS) $(HOUSEHOLD_LIFELONG_DIR)
 
 # The household scene group split into its three changes (issue 34), mixture + replay at the
 # short epochs: the scene features alone (world-frame NavigateTo params, no pre-check), with
@@ -181,7 +190,7 @@ lifelong-household-scene-split: setup
 		hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/scene_target_frame
 	$(HOUSEHOLD_SWEEP) sampler=mixture strategy=replay model.epochs=300 model.replay_epochs=30 \
 		features=scene hydra.sweep.dir=$(HOUSEHOLD_LIFELONG_DIR)/scene_precheck
-	$(PY) -m tamp_ll.analysis.lifelong $(HOUSEHOLD_LIFELONG_DIR)
+	$(PY) -m tamp_ll.analysis.lifelong $(AGGREGATE_FLAGS) $(HOUSEHOLD_LIFELONG_DIR)
 
 # The household stream at the paper's epochs (1,000 from scratch, 100 per replay update, the
 # config default): the geometric mixture and competence_plan + scene, each with replay. The
@@ -191,7 +200,7 @@ lifelong-household-paper-epochs: setup
 	$(HOUSEHOLD_SWEEP) sampler=mixture strategy=replay hydra.sweep.dir=$(HOUSEHOLD_PAPER_DIR)/mixture
 	$(HOUSEHOLD_SWEEP) sampler=mixture strategy=replay sampler/weighting=competence_plan features=scene \
 		hydra.sweep.dir=$(HOUSEHOLD_PAPER_DIR)/mixture_plan_scene
-	$(PY) -m tamp_ll.analysis.lifelong $(HOUSEHOLD_PAPER_DIR) \
+	$(PY) -m tamp_ll.analysis.lifelong $(AGGREGATE_FLAGS) $(HOUSEHOLD_PAPER_DIR) \
 		$(wildcard docs/results/lifelong_household_pinned/handcrafted_seed*)
 
 # The offline study, small preset (and the weighting ablations), then their tables.
@@ -210,10 +219,10 @@ study-small: setup
 	$(PY) -m tamp_ll.run -m experiment=offline study=small seed=$(STUDY_SEEDS) \
 		offline.num_train_problems=200 'offline.eval_samplers=$(STUDY_K200_SAMPLERS)' \
 		hydra.sweep.dir=$(STUDY_DIR)/k200
-	$(PY) -m tamp_ll.analysis.offline_study $(STUDY_DIR)
+	$(PY) -m tamp_ll.analysis.offline_study $(AGGREGATE_FLAGS) $(STUDY_DIR)
 	$(PY) -m tamp_ll.run -m experiment=offline study=ablations seed=$(STUDY_SEEDS) \
 		offline.num_train_problems=$(ABLATION_K) hydra.sweep.dir=$(STUDY_DIR)_ablations
-	$(PY) -m tamp_ll.analysis.offline_study $(STUDY_DIR)_ablations
+	$(PY) -m tamp_ll.analysis.offline_study $(AGGREGATE_FLAGS) $(STUDY_DIR)_ablations
 
 # Results that accumulate (README, "Results that accumulate"): copy the small files of every
 # finished job under RESULTS_FROM into docs/results/$(STUDY)/<job>/, and list which planned

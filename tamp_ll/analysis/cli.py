@@ -7,12 +7,15 @@ every input and output path is checked before the first file is written.
 from __future__ import annotations
 
 import argparse
+import html
 import os
 import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import NoReturn
+
+from tamp_ll.core.wandb_mode import check_wandb_mode
 
 EXIT_BAD_INPUT = 2
 
@@ -118,3 +121,45 @@ def skipped_line(first: Path, files: Sequence[str]) -> str:
     """The note of an aggregator that wrote nothing because its first DIR is a run's."""
     names = ", ".join(files)
     return f"note: {names} not written: {first} is a run's directory (--out DIR keeps them)"
+
+
+WANDB_FOLDER = "wandb"  # what `--wandb` adds to an aggregator's output folder
+
+
+def add_wandb_flag(parser: argparse.ArgumentParser) -> None:
+    """`--wandb`: also log the aggregate's figures and tables to an offline wandb run."""
+    parser.add_argument(
+        "--wandb",
+        action="store_true",
+        help=f"also log the figures (as images) and tables to a wandb run under OUT/{WANDB_FOLDER}"
+        " (offline unless WANDB_MODE says otherwise)",
+    )
+
+
+def wandb_mode() -> str:
+    """The mode `--wandb` runs in: WANDB_MODE, else offline (LoggerConfigError if unusable)."""
+    mode = os.environ.get("WANDB_MODE", "offline")
+    check_wandb_mode(mode)
+    return mode
+
+
+def log_aggregate_to_wandb(
+    folder: Path, figures: Sequence[str], tables: Sequence[str], name: str
+) -> Path:
+    """One wandb run (group `aggregate`) in `folder/wandb` holding each figure as an image
+    under `figures/<stem>` and each markdown table's text under `tables/<stem>`."""
+    os.environ.setdefault("WANDB_SILENT", "true")
+    import wandb
+
+    run = wandb.init(
+        project="tamp_ll", dir=str(folder), mode=wandb_mode(), name=name, group="aggregate"
+    )
+    row: dict[str, object] = {
+        f"figures/{Path(figure).stem}": wandb.Image(str(folder / figure)) for figure in figures
+    }
+    for table in tables:
+        text = html.escape((folder / table).read_text())
+        row[f"tables/{Path(table).stem}"] = wandb.Html(f"<pre>{text}</pre>", inject=False)
+    run.log(row)
+    run.finish()
+    return folder / WANDB_FOLDER

@@ -26,12 +26,16 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from tamp_ll.analysis.cli import (
+    WANDB_FOLDER,
     BadInput,
     OneLineParser,
+    add_wandb_flag,
     aggregate_out,
     check_dirs,
+    log_aggregate_to_wandb,
     refuse,
     skipped_line,
+    wandb_mode,
 )
 from tamp_ll.analysis.methods import BASELINES, method_color
 from tamp_ll.analysis.results import Discovery, discover, read_jsonl
@@ -414,9 +418,13 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument(
         "--seeds", type=seed_list, default=None, help="comma-separated seeds to keep (default: all)"
     )
+    add_wandb_flag(parser)
     args = parser.parse_args(argv)
+    files = OUTPUT_FILES + ((WANDB_FOLDER,) if args.wandb else ())
     try:
         check_dirs(args.dirs)
+        if args.wandb:
+            wandb_mode()  # an unusable WANDB_MODE is refused before anything is written
         out = aggregate_out(args.out, args.dirs[0], OUTPUT_FILES)
         table, found, curves = report(args.dirs, args.seeds)
     except ValueError as exc:  # unreadable jobs, mixed configs, runs of different lengths
@@ -425,13 +433,15 @@ def main(argv: Sequence[str] | None = None) -> None:
         print(found.note(), file=sys.stderr)
     if out is None:
         print(table)
-        print(skipped_line(args.dirs[0], OUTPUT_FILES), file=sys.stderr)
+        print(skipped_line(args.dirs[0], files), file=sys.stderr)
         return
     folder = out.create()  # only now: every input was read
     plot_methods(curves, folder / "lifelong.png")
     (folder / "lifelong.md").write_text(table + "\n")
+    if args.wandb:
+        log_aggregate_to_wandb(folder, ["lifelong.png"], ["lifelong.md"], "lifelong")
     print(table)
-    print(outputs_line(folder, OUTPUT_FILES))
+    print(outputs_line(folder, files))
 
 
 if __name__ == "__main__":

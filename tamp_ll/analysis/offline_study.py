@@ -25,12 +25,16 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from tamp_ll.analysis.cli import (
+    WANDB_FOLDER,
     BadInput,
     OneLineParser,
+    add_wandb_flag,
     aggregate_out,
     check_dirs,
+    log_aggregate_to_wandb,
     refuse,
     skipped_line,
+    wandb_mode,
 )
 from tamp_ll.analysis.methods import features_suffix, method_color
 from tamp_ll.analysis.results import Discovery, Result, discover
@@ -344,9 +348,13 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
                         help="multirun dirs and docs/results/<study> folders")  # fmt: skip
     out_help = "default: the first DIR unless it is a run's; made if new (its parent must exist)"
     parser.add_argument("--out", type=Path, default=None, help=out_help)
+    add_wandb_flag(parser)
     args = parser.parse_args(argv)
+    files = OUTPUT_FILES + ((WANDB_FOLDER,) if args.wandb else ())
     try:
         check_dirs(args.dirs)
+        if args.wandb:
+            wandb_mode()  # an unusable WANDB_MODE is refused before anything is written
         out = aggregate_out(args.out, args.dirs[0], OUTPUT_FILES)
         text, found, table = report(args.dirs)
     except ValueError as exc:  # unreadable jobs, mixed configs under one sampler and K
@@ -355,13 +363,15 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
         print(found.note(), file=sys.stderr)
     if out is None:
         print(text)
-        print(skipped_line(args.dirs[0], OUTPUT_FILES), file=sys.stderr)
+        print(skipped_line(args.dirs[0], files), file=sys.stderr)
         return table
     folder = out.create()  # only now: every input was read
     (folder / "table.md").write_text(text + "\n")
     plot(table, folder / "samples_vs_K.png")
+    if args.wandb:
+        log_aggregate_to_wandb(folder, ["samples_vs_K.png"], ["table.md"], "offline_study")
     print(text)
-    print(outputs_line(folder, OUTPUT_FILES))
+    print(outputs_line(folder, files))
     return table
 
 

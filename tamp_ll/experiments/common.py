@@ -226,7 +226,7 @@ def check_writable_dir(value: str, key: str) -> None:
 
 def validate_logger(cfg: DictConfig) -> None:
     """The logger's target exists and its settings make sense (nothing is started)."""
-    from tamp_ll.experiments.loggers import LoggerConfigError, check_wandb_mode
+    from tamp_ll.core.wandb_mode import LoggerConfigError, check_wandb_mode
 
     typed_node(cfg.logger, "logger")
     target = str(cfg.logger.get("_target_", ""))

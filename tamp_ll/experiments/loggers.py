@@ -16,21 +16,17 @@ Figures go to wandb only (`log_figure`).
 
 from __future__ import annotations
 
-import netrc
 import os
 import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-WANDB_MODES = ("offline", "online", "disabled")
+from tamp_ll.core.wandb_mode import check_wandb_mode
+
 LABEL_KEYS = ("domain",)  # string fields logged with each record's numbers
 FIT_STEP = "fit/global_epoch"  # the step of every fit curve row
 Fits = Sequence[tuple[str, Mapping[str, Sequence[float]]]]  # (model, {curve: losses}) per fit
-
-
-class LoggerConfigError(ValueError):
-    """A logger setting that cannot work."""
 
 
 def flatten(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -67,28 +63,6 @@ def csv_logger(save_dir: str | Path) -> Any:
 
     warnings.filterwarnings("ignore", message=r".*Experiment logs directory.*")
     return CSVLogger(save_dir=str(save_dir), name="", version="", flush_logs_every_n_steps=1)
-
-
-def check_wandb_mode(mode: str) -> None:
-    """A clear error for an unknown mode, or for online without credentials."""
-    if mode not in WANDB_MODES:
-        raise LoggerConfigError(
-            f"unknown logger.mode '{mode}' (choose from: {', '.join(WANDB_MODES)})"
-        )
-    if mode == "online" and not _has_wandb_key():
-        raise LoggerConfigError(
-            "logger.mode=online needs a wandb API key (set WANDB_API_KEY or run `wandb login`)"
-        )
-
-
-def _has_wandb_key() -> bool:
-    if os.environ.get("WANDB_API_KEY"):
-        return True
-    try:
-        hosts = netrc.netrc().hosts
-    except (FileNotFoundError, netrc.NetrcParseError, OSError):
-        return False
-    return any("wandb" in host for host in hosts)
 
 
 def wandb_logger(

@@ -48,6 +48,13 @@ class _OperatorPlan:
     entries: list[str]  # competence evidence key of each of `names`
 
 
+def check_base_share(value: object) -> float:
+    """`sampler.base_share`: a number in [0, 1) (1 would be the base sampler alone)."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not 0.0 <= value < 1.0:
+        raise ValueError(f"sampler.base_share must be a number in [0, 1), got {value!r}")
+    return float(value)
+
+
 def choose_index(weights: list[float], rng: np.random.Generator) -> int:
     """`rng.choice(len(weights), p=weights)` without its array overhead: same draw, same result.
 
@@ -65,7 +72,8 @@ class MixtureSampler(LearnedSampler):
     Per call each trained learned component proposes one candidate; the weighting turns the
     candidates into weights (the base sampler always a component) and the chosen
     component's candidate is returned (the base draws a fresh sample); with
-    `proposal_precheck`, redrawn from that component while the domain rejects it. With no
+    `proposal_precheck`, redrawn from that component while the domain rejects it. With
+    `base_share` > 0 that share of calls is the base sampler's before any weighting. With no
     specialized model for the operator's types the weights are fixed: 0.5 generic, 0.5 base. A
     weighting that learns from the planner's outcomes (competence) decides every call itself,
     and the planner's outcomes are forwarded to it (`observe`, `observe_next`, `observe_plan`).
@@ -82,8 +90,12 @@ class MixtureSampler(LearnedSampler):
         training_scope: str | None = None,
         reuse_unchosen: bool = False,
         proposal_precheck: bool | str = PRECHECK_AUTO,
+        base_share: float = 0.0,
     ) -> None:
         self.weighting = weighting if weighting is not None else GeometricWeighting()
+        # Exploration (issue 32): this share of calls goes to the base sampler before any
+        # weighting, so the learner's own plans keep base-sampled data (0: the paper's).
+        self.base_share = check_base_share(base_share)
         # The paper's mixture discards the components' candidates it did not choose. With
         # reuse_unchosen they wait at the head of their batch for the next call at that state:
         # about half the reverse passes, a different (measured) mixture.
@@ -141,8 +153,12 @@ class MixtureSampler(LearnedSampler):
     ) -> tuple[np.ndarray, str, int]:
         """Params, the component that produced them and the samples spent."""
         plan = self._plan(ground_op)
-        x = self.state_features(state, ground_op)
         base = plan.base
+        # No draw from the generator at the paper's 0, so its streams stay the paper's.
+        if self.base_share and rng.random() < self.base_share:
+            self.last_weights = {base: 1.0}
+            return self.base_draw(state, ground_op, rng, max_cost)
+        x = self.state_features(state, ground_op)
         competence = outcome_weighting(self)
         if competence is not None:
             return self._competence_draw(plan, competence, state, ground_op, x, rng, max_cost)
@@ -331,4 +347,7 @@ class MixtureSampler(LearnedSampler):
 
     def describe(self) -> dict[str, object]:
         """Method, models, base sampler and weighting, for logs."""
-        return {**super().describe(), "weighting": self.weighting.describe()}
+        described = {**super().describe(), "weighting": self.weighting.describe()}
+        if self.base_share:
+            described["base_share"] = self.base_share
+        return described

@@ -7,6 +7,7 @@ folder made (not even an empty run dir or --out)."""
 from __future__ import annotations
 
 import hashlib
+import html
 import json
 import os
 import subprocess
@@ -278,6 +279,45 @@ def test_the_hand_made_study_aggregates(study, tmp_path, capsys):
 
 MAINS = {"lifelong": lifelong.main, "offline_study": offline_study.main}
 OUTPUTS = {"lifelong": "lifelong.md", "offline_study": "table.md"}
+FIGURES = {"lifelong": "lifelong.png", "offline_study": "samples_vs_K.png"}
+
+
+@pytest.mark.parametrize("tool", sorted(MAINS))
+def test_wandb_flag_logs_the_figure_and_table_to_an_offline_run(tool, study, tmp_path, monkeypatch):
+    from tests.experiments.test_fit_logging import PNG, wandb_history
+
+    monkeypatch.chdir(tmp_path)
+    for name in ("WANDB_MODE", "WANDB_SILENT"):
+        monkeypatch.delenv(name, raising=False)  # offline is the default; restored after
+    MAINS[tool]([str(study), "--out", str(tmp_path / "out"), "--wandb"])
+    out = tmp_path / "out"
+    history = wandb_history(out)
+    stem = FIGURES[tool].removesuffix(".png")
+    (name,) = [r[f"figures/{stem}/path"] for r in history if f"figures/{stem}/path" in r]
+    (run,) = (out / "wandb").glob("offline-run-*")  # offline: nothing was sent
+    assert (run / "files" / name).read_bytes()[:8] == PNG
+    assert (run / "files" / name).read_bytes() == (out / FIGURES[tool]).read_bytes()
+    key = f"tables/{OUTPUTS[tool].removesuffix('.md')}/path"
+    (table,) = [r[key] for r in history if key in r]
+    text = (run / "files" / table).read_text()
+    first_row = next(line for line in (out / OUTPUTS[tool]).read_text().splitlines() if "|" in line)
+    assert text.startswith("<pre>") and html.escape(first_row) in text
+    assert sorted(p.name for p in out.iterdir()) == sorted([FIGURES[tool], OUTPUTS[tool], "wandb"])
+
+
+@pytest.mark.parametrize("tool", sorted(MAINS))
+def test_wandb_flag_refuses_an_unknown_mode_before_writing(
+    tool, study, tmp_path, monkeypatch, capsys
+):
+    monkeypatch.setenv("WANDB_MODE", "sideways")
+    before = snapshot(tmp_path)
+    lines = refused(
+        lambda: MAINS[tool]([str(study), "--out", str(tmp_path / "o"), "--wandb"]), capsys
+    )
+    assert_one_line(
+        lines, "unknown logger.mode 'sideways' (choose from: offline, online, disabled)"
+    )
+    assert snapshot(tmp_path) == before
 
 
 @pytest.mark.parametrize(

@@ -4,13 +4,8 @@ import csv
 
 import pytest
 
-from tamp_ll.experiments.loggers import (
-    LoggerConfigError,
-    RunLogger,
-    check_wandb_mode,
-    csv_logger,
-    numeric,
-)
+from tamp_ll.core.wandb_mode import LoggerConfigError, check_wandb_mode
+from tamp_ll.experiments.loggers import RunLogger, csv_logger, numeric
 
 
 def test_numeric_flattens_keeps_ints_and_drops_strings():
