@@ -90,4 +90,21 @@ claims:
       - {kind: lifelong_ratio, study: lifelong_paper, method: mixture+replay}
       - {kind: lifelong_ratio, study: lifelong_small, method: "mixture+replay [per-domain models]", versus: mixture+replay}
       - {kind: lifelong_ratio, study: lifelong_small, method: "mixture+replay [per-domain models]"}
-
+  - claim: Household, of the scene group's three changes the target-frame NavigateTo params pay, the pre-check does not (not a claim of the paper; issue `34`)
+    status: Holds, on two seeds
+    why: >
+      Measured apart on the pinned protocol with mixture + replay: the scene features alone
+      (NavigateTo in the world frame, no pre-check) spend what the `operator` features spend
+      and solve a little more, within one s.e.; NavigateTo's params in the target's frame make
+      the whole saving; the pre-check on top of them loses solved problems (its extra samples
+      are within about one s.e.), so the group as it was (`[scene]`) credited the target frame
+      with less than it gives. The best of these is no better than the best household variant
+      of claim `6`, within one s.e.
+    evidence:
+      - {kind: lifelong_ratio, study: lifelong_household_pinned, method: "mixture+replay [scene[nav_params=world]] [no pre-check]", versus: mixture+replay}
+      - {kind: lifelong_ratio, study: lifelong_household_pinned, method: "mixture+replay [scene] [no pre-check]", versus: "mixture+replay [scene[nav_params=world]] [no pre-check]"}
+      - {kind: lifelong_ratio, study: lifelong_household_pinned, method: "mixture+replay [scene]", versus: "mixture+replay [scene] [no pre-check]"}
+      - {kind: lifelong_solved, study: lifelong_household_pinned, method: "mixture+replay [scene[nav_params=world]] [no pre-check]"}
+      - {kind: lifelong_solved, study: lifelong_household_pinned, method: "mixture+replay [scene] [no pre-check]"}
+      - {kind: lifelong_solved, study: lifelong_household_pinned, method: "mixture+replay [scene]"}
+      - {kind: lifelong_solved, study: lifelong_household_pinned, method: mixture+replay}

@@ -8,3 +8,4 @@ jobs:
   - {labels: [mixture@competence_plan+replay], seeds: [0, 1]}
   - {labels: [mixture@competence_plan_per_problem+replay, "mixture@competence_plan+replay [scene]"], seeds: [0, 1]}
   - {labels: [mixture@competence_next+replay], seeds: [0, 1]}
+  - {labels: ["mixture+replay [scene[nav_params=world]] [no pre-check]", "mixture+replay [scene] [no pre-check]"], seeds: [0, 1]}

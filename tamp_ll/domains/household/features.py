@@ -386,7 +386,7 @@ class SceneFeatures:
     @property
     def group(self) -> str:
         """`scene`, with its settings where they are not the defaults (`scene[k=8,r=2]`,
-        `scene[nav=world]`)."""
+        `scene[nav_params=world]`)."""
         settings = []
         if (self.neighbors, self.radius) != (SCENE_NEIGHBORS, SCENE_RADIUS):
             settings.append(f"k={self.neighbors},r={self.radius:g}")
