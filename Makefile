@@ -9,7 +9,7 @@ AGGREGATE_FLAGS ?=
 
 .PHONY: setup run solve test lint format check-install bench calibrate calibrate-household \
 	gallery gallery-household lifelong-small lifelong-small-competence lifelong-small-scene \
-	lifelong-small-per-domain lifelong-small-base-share lifelong-paper-per-domain lifelong-household-scene-split \
+	lifelong-small-per-domain lifelong-small-base-share lifelong-small-replay-rows lifelong-paper-per-domain lifelong-household-scene-split \
 	lifelong-paper lifelong-household lifelong-household-paper-epochs study-small clean \
 	results-collect results-status results-pages results-check
 
@@ -138,6 +138,12 @@ BASE_SHARE ?= 0.2
 lifelong-small-base-share: setup
 	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay \
 		sampler.base_share=$(BASE_SHARE) hydra.sweep.dir=$(LIFELONG_DIR)/mixture_base_share
+	$(PY) -m tamp_ll.analysis.lifelong $(AGGREGATE_FLAGS) $(LIFELONG_DIR)
+
+# Issue 32: mixture + replay with every row of a replay step weighted the same.
+lifelong-small-replay-rows: setup
+	$(LIFELONG_SWEEP) seed=$(LIFELONG_SEEDS) sampler=mixture strategy=replay \
+		strategy.replay_weighting=rows hydra.sweep.dir=$(LIFELONG_DIR)/mixture_replay_rows
 	$(PY) -m tamp_ll.analysis.lifelong $(AGGREGATE_FLAGS) $(LIFELONG_DIR)
 
 # The paper's 2D protocol end to end (lifelong=paper: 2,500 problems, 50 updates, 1,000 / 100

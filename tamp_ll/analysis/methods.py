@@ -72,6 +72,7 @@ LABELLED_SETTINGS: dict[str, tuple[Any, str | dict[Any, str]]] = {
     # `auto`: on under features=scene, off under operator (each group's own default)
     "sampler.proposal_precheck": ("auto", {True: "pre-check", False: "no pre-check"}),
     "sampler.base_share": (0.0, "base share {}"),
+    "strategy.replay_weighting": ("parts", "replay by {}"),
 }
 
 

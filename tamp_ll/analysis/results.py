@@ -107,6 +107,7 @@ ADDED_SETTINGS: dict[str, Any] = {
     "model.holdout_fraction": 0.0,  # issue 33; no held-out split, the paper's protocol
     "model.early_stopping_patience": None,
     "sampler.base_share": 0.0,  # issue 32; no exploration share, the paper's mixture
+    "strategy.replay_weighting": "parts",  # issue 32; the paper's 1:1 old / new losses
 }
 # Keys free to differ under one label (besides the seed): which samplers an offline job
 # evaluated does not change one sampler's result at its K.

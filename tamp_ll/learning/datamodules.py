@@ -46,11 +46,14 @@ class RetrainDataModule(PreBatchedDataModule):
 
 
 class ReplayDataModule(L.LightningDataModule):
-    """`replay`: each step is one minibatch of old and one of new data, weighted 1:1."""
+    """`replay`: each step is one minibatch of old and one of new data, weighted 1:1
+    (`joined`: the two as one minibatch, every row weighted the same)."""
 
-    def __init__(self, new: Tensors, old: Tensors, batch_size: int, seed: int) -> None:
+    def __init__(
+        self, new: Tensors, old: Tensors, batch_size: int, seed: int, joined: bool = False
+    ) -> None:
         super().__init__()
-        self.loader = BalancedLoader(old, new, batch_size, seed)
+        self.loader = BalancedLoader(old, new, batch_size, seed, joined)
 
     def train_dataloader(self) -> BalancedLoader:
         """The balanced (old, new) loader."""

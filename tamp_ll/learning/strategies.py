@@ -6,7 +6,8 @@ that cycle (*new*) and of the cycles before (*old*):
 - `finetune`: from the previous weights and Adam state, on the new data only, `epochs`;
 - `retrain`: fresh weights and optimizer, input ranges refitted, on old + new, `epochs`;
 - `replay`: from the previous weights and Adam state, `replay_epochs`; every step sums the
-  loss of one minibatch of new and one of old data (1:1 whatever their sizes). A bounded
+  loss of one minibatch of new and one of old data (1:1 whatever their sizes;
+  `replay_weighting=rows` weighs every row the same instead). A bounded
   `buffer_size` keeps a reservoir sample of the old data instead of all of it, run over the
   rows' stable ids in stream order, so that a row evicted once never returns.
 
@@ -137,12 +138,27 @@ class RetrainStrategy(UpdateStrategy):
         return RetrainDataModule(new, old, batch_size, seed)
 
 
+# strategy.replay_weighting: `parts` (the paper's: each step's old and new minibatch losses
+# summed 1:1, so a cycle's new rows outweigh each old row by old / new) or `rows` (the same
+# rows as one minibatch, every row weighted the same, as the union of the data would be).
+REPLAY_WEIGHTINGS = ("parts", "rows")
+
+
 @dataclass(frozen=True)
 class ReplayStrategy(UpdateStrategy):
     """Continue training on balanced old / new minibatches (the paper's best)."""
 
     name: ClassVar[str] = "replay"
     replay_length: ClassVar[bool] = True
+    replay_weighting: str = "parts"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.replay_weighting not in REPLAY_WEIGHTINGS:
+            raise ValueError(
+                f"strategy.replay_weighting must be one of {', '.join(REPLAY_WEIGHTINGS)}, "
+                f"got {self.replay_weighting!r}"
+            )
 
     def datamodule(
         self, new: Tensors, old: Tensors | None, batch_size: int, seed: int
@@ -152,4 +168,4 @@ class ReplayStrategy(UpdateStrategy):
 
         if old is None or old[0].shape[0] == 0:
             return FinetuneDataModule(new, batch_size, seed)
-        return ReplayDataModule(new, old, batch_size, seed)
+        return ReplayDataModule(new, old, batch_size, seed, self.replay_weighting == "rows")

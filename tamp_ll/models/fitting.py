@@ -90,9 +90,13 @@ class PreBatchedLoader:
 
 
 class BalancedLoader:
-    """Each step yields one minibatch of each of two sets: (old part, new part)."""
+    """Each step yields one minibatch of each of two sets: (old part, new part); `joined`,
+    the same rows as one part (old then new), so that every row weighs the same in the loss."""
 
-    def __init__(self, old: Tensors, new: Tensors, batch_size: int, seed: int) -> None:
+    def __init__(
+        self, old: Tensors, new: Tensors, batch_size: int, seed: int, joined: bool = False
+    ) -> None:
+        self.joined = joined
         num_old, num_new = check_rows(old), check_rows(new)
         old_size, new_size = balanced_batch_sizes(num_old, num_new, batch_size)
         self.old = PreBatchedLoader(old, old_size, seed)
@@ -113,7 +117,10 @@ class BalancedLoader:
             if new_part is None:
                 new_batches = self.new.batches()
                 new_part = next(new_batches)
-            yield (old_part, new_part)
+            if self.joined:
+                yield (tuple(torch.cat(pair) for pair in zip(old_part, new_part, strict=True)),)
+            else:
+                yield (old_part, new_part)
 
 
 class EpochLosses:

@@ -92,6 +92,31 @@ def test_replay_batches_hold_old_and_new_rows_in_the_stated_proportions():
         assert new_part[0].shape[0] == 512 * 300 // 2000 and torch.all(new_part[0] == 1)
 
 
+def test_rows_weighted_replay_takes_the_same_rows_as_one_minibatch_per_step():
+    old = (torch.zeros(2000, 1), torch.arange(2000.0)[:, None])
+    new = (torch.ones(300, 1), torch.arange(300.0)[:, None])
+    paper = ReplayStrategy().datamodule(new, old, 512, seed=0).train_dataloader()
+    rows = ReplayStrategy(replay_weighting="rows").datamodule(new, old, 512, seed=0)
+    batches = list(rows.train_dataloader())
+    assert [len(b) for b in batches] == [1] * len(list(paper)) == [1] * 4
+    for (old_part, new_part), (whole,) in zip(paper, batches, strict=True):
+        assert torch.equal(whole[0], torch.cat([old_part[0], new_part[0]]))
+
+    # A fit under each: the same gradient steps; the same weights run to run, other across.
+    def head(strategy):
+        bank, _, _, reports = fitted(strategy)
+        return bank.get("specialized", KEY).state_dict()["noise_head.weight"], reports
+
+    by_parts, parts_reports = head(ReplayStrategy())
+    by_rows, rows_reports = head(ReplayStrategy(replay_weighting="rows"))
+    assert rows_reports[1][0].steps == parts_reports[1][0].steps > 0
+    assert torch.equal(by_parts, head(ReplayStrategy())[0])
+    assert torch.equal(by_rows, head(ReplayStrategy(replay_weighting="rows"))[0])
+    assert not torch.equal(by_rows, by_parts)
+    with pytest.raises(ValueError, match="replay_weighting must be one of parts, rows, got 'row'"):
+        ReplayStrategy(replay_weighting="row")
+
+
 def test_a_bounded_buffer_never_exceeds_its_size_and_is_a_pure_function_of_the_count():
     for rows in (5, 100, 1000):
         kept = reservoir_slots(rows, 50, seed=1, name="generic:Pick")

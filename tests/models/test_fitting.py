@@ -34,6 +34,15 @@ def test_balanced_loader_yields_equal_numbers_of_old_and_new_batches():
     assert sorted(seen_new.tolist()) == list(range(100))  # each new row once per epoch
 
 
+def test_a_joined_balanced_loader_yields_the_same_rows_as_one_part():
+    parts = list(BalancedLoader(rows(1000, 0.0), rows(100, 1.0), 512, seed=4))
+    joined = list(BalancedLoader(rows(1000, 0.0), rows(100, 1.0), 512, seed=4, joined=True))
+    assert len(joined) == len(parts) == 2
+    for (old_part, new_part), (whole,) in zip(parts, joined, strict=True):
+        for column in range(2):  # old rows first, then new, each part's own order
+            assert torch.equal(whole[column], torch.cat([old_part[column], new_part[column]]))
+
+
 def test_pre_batched_loader_is_seeded_and_covers_every_row():
     first = [b[0][1] for b in PreBatchedLoader(rows(10), 4, seed=3)]
     second = [b[0][1] for b in PreBatchedLoader(rows(10), 4, seed=3)]

@@ -17,7 +17,7 @@ views:
     kind: offline
     dirs: [docs/results/ablations_k50]
     note: >
-      Trials `0-1` only: the third trial was stopped for lack of time and is not committed.
-      The `cd_mixture` row is the study's own weighting on the study's banks and problems: its
-      samples per attempted problem equal `study_small`'s on both seeds, to the last digit
+      Trial `2` ran at a later commit than trials `0-1`. The `cd_mixture` row is the study's
+      own weighting on the study's banks and problems: its samples per attempted problem
+      equal `study_small`'s on every trial, to the last digit
       (the store keeps the two apart: jobs at different commits).
