@@ -28,3 +28,20 @@ views:
       others one at a time with `lifelong.workers=2`), so wall clock and training seconds do
       not compare; gradient steps and samples do (the shared `lifelong=small` runs, rerun at
       that commit, gave the same samples for every problem).
+  - title: "`bf16-mixed` fits at the paper's protocol, seed `0` (issue `33`)"
+    kind: lifelong
+    dirs: [docs/results/lifelong_paper/uniform_seed*, docs/results/lifelong_paper/mixture_replay_seed*,
+           docs/results/lifelong_paper/mixture_replay__bf16-mixed__seed*]
+    seeds: [0]
+    note: >
+      `trainer.precision=bf16-mixed` (`bf16` autocast of the forward pass) against the
+      default `32-true`, mixture + replay with `lifelong.workers=2`, the same seed. The
+      `bf16-mixed` run ran alone on the machine but for about two minutes of one core's
+      tests, at a later commit; its end-to-end wall clock is its summary's `wall_time_s`.
+      The `32-true` run's wall clock and training seconds are from an older commit and do
+      not compare; gradient steps and samples do.
+  - title: "The `bf16-mixed` run's wall clock (seconds)"
+    kind: include
+    command: python -m tamp_ll.run experiment=lifelong lifelong=paper lifelong.workers=2 seed=0 sampler=mixture strategy=replay trainer.precision=bf16-mixed
+    files: [mixture_replay__bf16-mixed__seed0_8d9483f2/summary.json]
+    keys: [wall_time_s, planning_wall_s, total_train_s]

@@ -1,6 +1,6 @@
 title: Speed measurements of issue `33`
 command: |
-  python -m tamp_ll.run experiment=benchmark 'benchmark.sections=[training]'   # bench_training/
+  python -m tamp_ll.run experiment=benchmark 'benchmark.sections=[training]'   # bench_training/, bench_training_logging/ (later)
   python -m tamp_ll.run experiment=benchmark 'benchmark.sections=[household]'  # bench_household/ (in make bench)
   # fit_pool_before/ (the commit before the single fit pool) and fit_pool_after/, on warm caches:
   python -m tamp_ll.run experiment=offline study=small 'offline.eval_samplers=[mixture]' \
@@ -15,6 +15,15 @@ views:
     kind: include
     command: python -m tamp_ll.run experiment=benchmark 'benchmark.sections=[training]'
     files: [bench_training/benchmark.md]
+  - title: The same, later, with the cost of a fit's per-epoch loss curve (issue `34`)
+    kind: include
+    command: python -m tamp_ll.run experiment=benchmark 'benchmark.sections=[training]'
+    note: >
+      Run on the quiet machine. The last row compares a fit with its loss curve recorded
+      and written to a CSV logger against one without: end to end (the best of five fits
+      each, so the machine's noise shows in it), and the recording's and the writing's own
+      work timed alone against the fit.
+    files: [bench_training_logging/benchmark.md]
   - title: Offline fits, per-domain pools against one pool
     kind: include
     command: python -m tamp_ll.run experiment=offline study=small ... offline.workers=2 seed=0
