@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import signal
 import sys
 
 # pyperplan's hFF iterates sets of strings, so its skeletons (and every count after them) depend
@@ -29,7 +30,16 @@ def interrupted_before_start() -> None:
     os._exit(EXIT_INTERRUPTED)  # nothing is written yet; skip the half-imported teardown
 
 
+def _signal_before_start(signum: int, frame: object) -> None:
+    """Until the run's own handlers are in: nothing is written yet, so just leave."""
+    interrupted_before_start()
+
+
 if __name__ == "__main__":
+    # First of all (importing the handlers' module takes a fraction of a second on a busy
+    # machine): a signal that early is still one line and exit 130, not a bare kill.
+    for early in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(early, _signal_before_start)
     pin_hash_seed()
     from tamp_ll.core.interrupts import install_signal_handlers
 
