@@ -154,8 +154,10 @@ class MixtureSampler(LearnedSampler):
         """Params, the component that produced them and the samples spent."""
         plan = self._plan(ground_op)
         base = plan.base
-        # No draw from the generator at the paper's 0, so its streams stay the paper's.
-        if self.base_share and rng.random() < self.base_share:
+        # No draw from the generator at the paper's 0, nor where no model serves the
+        # operator (the call is the base sampler's anyway): before its first update every
+        # method plans the stream exactly as its base sampler does.
+        if self.base_share and plan.requests and rng.random() < self.base_share:
             self.last_weights = {base: 1.0}
             return self.base_draw(state, ground_op, rng, max_cost)
         x = self.state_features(state, ground_op)

@@ -7,10 +7,11 @@ import pytest
 from tamp_ll.analysis.methods import settings_suffix
 from tamp_ll.config.loading import ConfigError, load_option
 from tamp_ll.experiments.common import build_sampler
+from tamp_ll.models.bank import ModelBank
 from tamp_ll.planning import PlannerConfig, SeSamEPlanner
 from tamp_ll.samplers.mixture import MixtureSampler
 from tamp_ll.samplers.usage import candidate_usage
-from tests.helpers.toy_bank import toy_bank
+from tests.helpers.toy_bank import SMALL_MODEL, toy_bank
 from tests.helpers.toy_domain import InOrderPlanner, ToyDomain
 from tests.samplers.test_samplers import toy_call
 
@@ -69,6 +70,18 @@ def test_an_exploring_call_records_the_base_alone(bank):
     assert sampler.last_weights == {sampler.base.source: 1.0}
     assert sampler.describe()["base_share"] == 0.999999
     assert "base_share" not in MixtureSampler(domain, bank=bank).describe()
+
+
+def test_without_a_trained_model_the_share_takes_nothing_from_the_generator():
+    domain, state, op = toy_call()
+    empty = ModelBank(SMALL_MODEL, aux_norm={"Fill": [0.4]}, seed=0)
+    draws = []
+    for share in (0.0, 0.5):
+        sampler = MixtureSampler(domain, bank=empty, base_share=share)
+        sampler.reset()
+        rng = np.random.default_rng(7)
+        draws.append([sampler.sample_with_cost(state, op, rng)[0].tolist() for _ in range(20)])
+    assert draws[0] == draws[1]  # the base sampler's draws, draw for draw
 
 
 @pytest.mark.parametrize(

@@ -5,4 +5,4 @@ jobs:
   - {labels: [uniform, mixture+replay], seeds: [0, 1]}
   - {labels: [mixture@competence_plan+replay], seeds: [0, 1]}
   - {labels: ["mixture+replay [per-domain models]"], seeds: [0, 1]}
-  - {labels: ["mixture+replay [bf16-mixed]"], seeds: [0]}
+  - {labels: ["mixture+replay [bf16-mixed]", "mixture+replay [bf16-mixed, replay by rows]"], seeds: [0]}

@@ -45,3 +45,17 @@ views:
     command: python -m tamp_ll.run experiment=lifelong lifelong=paper lifelong.workers=2 seed=0 sampler=mixture strategy=replay trainer.precision=bf16-mixed
     files: [mixture_replay__bf16-mixed__seed0_8d9483f2/summary.json]
     keys: [wall_time_s, planning_wall_s, total_train_s]
+  - title: "Replay with every row weighted the same, seed `0` (issue `32`)"
+    kind: lifelong
+    dirs: [docs/results/lifelong_paper/uniform_seed*, docs/results/lifelong_paper/mixture_replay__bf16-mixed__seed*,
+           docs/results/lifelong_paper/mixture_replay__bf16-mixed__replay_by_rows__seed*]
+    seeds: [0]
+    figure: replay_rows.png
+    note: >
+      The paper's replay sums the mean losses of one old and one new minibatch `1:1`, so at a
+      domain's later updates its newest cycle's rows outweigh each older row by the ratio of
+      the two sets' sizes. `strategy.replay_weighting=rows` takes the same rows as one
+      minibatch, every row weighted the same, with the same gradient steps. Both runs fit
+      under `trainer.precision=bf16-mixed` with `lifelong.workers=2`, on the same seed, at
+      later commits than the other rows; the replay-by-rows run shared the machine with a
+      test suite for part of its time, so its wall clock does not compare.
