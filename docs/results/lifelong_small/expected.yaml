@@ -8,3 +8,4 @@ jobs:
   - {labels: ["mixture+replay [scene]"], seeds: [0, 1, 2]}
   - {labels: [mixture@competence_next+replay], seeds: [0, 1, 2]}
   - {labels: ["mixture+replay [per-domain models]"], seeds: [0, 1, 2]}
+  - {labels: ["mixture+replay [base share 0.2]"], seeds: [0, 1, 2]}

@@ -51,3 +51,17 @@ views:
       The paper's mixture + replay shares one generic model per controller across the stream.
       The per-domain runs ran at a later commit than the shared ones; the shared runs,
       rerun at that commit, gave the same samples for every problem of every seed.
+  - title: An exploration share for the base sampler (issue `32`)
+    kind: lifelong
+    dirs: [docs/results/lifelong_small/uniform_seed*, docs/results/lifelong_small/mixture_replay_seed*,
+           docs/results/lifelong_small/mixture_replay__base_share_0.2__seed*]
+    figure: base_share.png
+    note: >
+      `sampler.base_share=0.2` gives a fifth of the mixture's calls to the base sampler
+      (uniform) before any weighting, so that the learner's own plans keep uniform-sampled
+      data and a domain where uniform is the cheapest keeps it (`make
+      lifelong-small-base-share`). The paper's mixture + replay gives the base sampler only
+      what the geometric weighting does. Where no model serves an operator, the share draws
+      nothing, so before its first update every method plans as uniform does. The
+      base-share runs ran at a later commit than the paper's; the study's committed jobs
+      re-plan their prefixes identically at it (`make results-check`).
