@@ -143,9 +143,18 @@ def wandb_mode() -> str:
     return mode
 
 
+def outputs_with_wandb(files: Sequence[str], wandb: bool) -> tuple[str, ...]:
+    """An aggregator's outputs, and `WANDB_FOLDER` under `--wandb`, whose WANDB_MODE is
+    checked here, before anything is written (LoggerConfigError)."""
+    if not wandb:
+        return tuple(files)
+    wandb_mode()
+    return (*files, WANDB_FOLDER)
+
+
 def log_aggregate_to_wandb(
     folder: Path, figures: Sequence[str], tables: Sequence[str], name: str
-) -> Path:
+) -> None:
     """One wandb run (group `aggregate`) in `folder/wandb` holding each figure as an image
     under `figures/<stem>` and each markdown table's text under `tables/<stem>`."""
     os.environ.setdefault("WANDB_SILENT", "true")
@@ -162,4 +171,3 @@ def log_aggregate_to_wandb(
         row[f"tables/{Path(table).stem}"] = wandb.Html(f"<pre>{text}</pre>", inject=False)
     run.log(row)
     run.finish()
-    return folder / WANDB_FOLDER

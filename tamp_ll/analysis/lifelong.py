@@ -26,16 +26,15 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from tamp_ll.analysis.cli import (
-    WANDB_FOLDER,
     BadInput,
     OneLineParser,
     add_wandb_flag,
     aggregate_out,
     check_dirs,
     log_aggregate_to_wandb,
+    outputs_with_wandb,
     refuse,
     skipped_line,
-    wandb_mode,
 )
 from tamp_ll.analysis.methods import BASELINES, method_color
 from tamp_ll.analysis.results import Discovery, discover, read_jsonl
@@ -420,11 +419,9 @@ def main(argv: Sequence[str] | None = None) -> None:
     )
     add_wandb_flag(parser)
     args = parser.parse_args(argv)
-    files = OUTPUT_FILES + ((WANDB_FOLDER,) if args.wandb else ())
     try:
         check_dirs(args.dirs)
-        if args.wandb:
-            wandb_mode()  # an unusable WANDB_MODE is refused before anything is written
+        files = outputs_with_wandb(OUTPUT_FILES, args.wandb)
         out = aggregate_out(args.out, args.dirs[0], OUTPUT_FILES)
         table, found, curves = report(args.dirs, args.seeds)
     except ValueError as exc:  # unreadable jobs, mixed configs, runs of different lengths
