@@ -36,14 +36,12 @@ def _signal_before_start(signum: int, frame: object) -> None:
 
 
 if __name__ == "__main__":
-    # First of all (importing the handlers' module takes a fraction of a second on a busy
-    # machine): a signal that early is still one line and exit 130, not a bare kill.
+    # First of all, and through the seconds of imports below: nothing is written yet, so a
+    # signal leaves at once with one line and exit 130. (The run's own handlers raise at the
+    # signal's point, and one raised inside the import machinery is printed, not raised.)
     for early in (signal.SIGINT, signal.SIGTERM):
         signal.signal(early, _signal_before_start)
     pin_hash_seed()
-    from tamp_ll.core.interrupts import install_signal_handlers
-
-    install_signal_handlers()  # before the seconds of imports below, and before any write
 
 try:
     from tamp_ll.config.schema import register_schemas
@@ -55,4 +53,4 @@ except KeyboardInterrupt:
     interrupted_before_start()
 
 if __name__ == "__main__":
-    main()
+    main()  # which installs the run's own handlers before anything is written
